@@ -1,0 +1,109 @@
+# anisoparam -- see README.md.
+#   make            release build: build/anisoparam (CLI), build/anisoparamd (daemon)
+#   make test       every test; ends with an 'N passed, M failed' line
+#   make check      warnings as errors, layering and format checks, then the tests
+#   make sanitize   -fsanitize=address,undefined build into build/san, then the tests
+#   make bench      benchmarks (writes nothing into the tree)
+
+BUILD    ?= build
+CC       ?= cc
+OPT      ?= -O2 -g
+WERROR   ?=
+SAN      ?=
+CFLAGS   ?= $(OPT)
+WARN      = -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wformat=2 $(WERROR)
+ALLCFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) $(SAN) -MMD -MP
+CPPFLAGS += -I. -I/usr/include/suitesparse
+
+CORE_LIBS   = -lumfpack -lamd -lsuitesparseconfig -lm
+API_LIBS    = -lcjson
+SERVER_LIBS = -lmicrohttpd -lpthread
+TEST_LIBS   = -lcurl -lpthread
+
+CORE_SRC   = $(wildcard core/*.c)
+API_SRC    = $(wildcard api/*.c)
+SERVER_SRC = $(wildcard server/*.c)
+SUPPORT_SRC = $(wildcard tests/support/*.c)
+UNIT_SRC   = $(wildcard tests/unit/test_*.c)
+HTTP_SRC   = $(wildcard tests/http/test_*.c)
+BENCH_SRC  = $(wildcard tests/bench/*.c)
+
+obj = $(patsubst %.c,$(BUILD)/obj/%.o,$(1))
+
+CORE_LIB   = $(BUILD)/libapcore.a
+API_LIB    = $(BUILD)/libapapi.a
+SERVER_OBJ = $(call obj,$(SERVER_SRC))
+SUPPORT_OBJ = $(call obj,$(SUPPORT_SRC))
+UNIT_BIN   = $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
+HTTP_BIN   = $(patsubst tests/http/%.c,$(BUILD)/tests/http_%,$(HTTP_SRC))
+BENCH_BIN  = $(patsubst tests/bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
+
+DAEMON = $(if $(SERVER_SRC),$(BUILD)/anisoparamd)
+
+.PHONY: all test check sanitize bench clean format layering tests-build
+all: $(BUILD)/anisoparam $(DAEMON)
+
+$(BUILD)/obj/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(ALLCFLAGS) -c $< -o $@
+
+$(CORE_LIB): $(call obj,$(CORE_SRC))
+	@mkdir -p $(dir $@)
+	rm -f $@ && ar rcs $@ $^
+
+$(API_LIB): $(call obj,$(API_SRC))
+	@mkdir -p $(dir $@)
+	rm -f $@ && ar rcs $@ $^
+
+$(BUILD)/anisoparam: $(call obj,cli/anisoparam.c) $(API_LIB) $(CORE_LIB)
+	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(CORE_LIBS)
+
+$(BUILD)/anisoparamd: $(SERVER_OBJ) $(API_LIB) $(CORE_LIB)
+	$(CC) $(ALLCFLAGS) -o $@ $^ $(SERVER_LIBS) $(API_LIBS) $(CORE_LIBS)
+
+$(BUILD)/tests/%: $(BUILD)/obj/tests/unit/%.o $(SUPPORT_OBJ) $(API_LIB) $(CORE_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(CORE_LIBS) $(TEST_LIBS)
+
+$(BUILD)/tests/http_%: $(BUILD)/obj/tests/http/%.o $(SUPPORT_OBJ) $(API_LIB) $(CORE_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(CORE_LIBS) $(TEST_LIBS)
+
+$(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(SUPPORT_OBJ) $(API_LIB) $(CORE_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(CORE_LIBS) $(TEST_LIBS)
+
+tests-build: all $(UNIT_BIN) $(HTTP_BIN)
+
+test: tests-build
+	BUILD=$(BUILD) tests/run.sh
+
+check: layering format
+	$(MAKE) WERROR=-Werror BUILD=$(BUILD)/check test
+
+sanitize:
+	$(MAKE) BUILD=$(BUILD)/san OPT="-O1 -g -fno-omit-frame-pointer" \
+	    SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined" test
+
+bench: all $(BENCH_BIN)
+	BUILD=$(BUILD) tests/bench/run.sh
+
+# core/ is pure numerics: it must not reach for HTTP, JSON or threads.
+layering:
+	@! grep -nE '#include *[<"](microhttpd|cjson/cJSON|pthread)\.h' core/*.c core/*.h \
+	    || { echo "layering: core/ includes a forbidden header"; exit 1; }
+	@! grep -nE '(^|[^a-z_])(fopen|fprintf|printf|puts|fputs|exit|abort)[[:space:]]*\(' core/*.c \
+	    || { echo "layering: core/ does I/O or exits"; exit 1; }
+	@! grep -nE '#include *"server/' api/*.c api/*.h \
+	    || { echo "layering: api/ includes server/"; exit 1; }
+	@echo "layering ok"
+
+format:
+	@if command -v clang-format >/dev/null; then \
+	    clang-format --dry-run --Werror core/*.[ch] api/*.[ch] $(wildcard server/*.[ch]) cli/*.c \
+	    && echo "format ok"; else echo "format: clang-format not installed, skipped"; fi
+
+clean:
+	rm -rf $(BUILD)
+
+-include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)

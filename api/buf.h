@@ -1,0 +1,29 @@
+/*
+ * buf.h -- a growable byte buffer the codecs write into.
+ */
+#ifndef API_BUF_H
+#define API_BUF_H
+
+#include <stdbool.h>
+#include <stddef.h>
+
+struct api_buf {
+    char *data;                 /* always NUL-terminated when non-NULL */
+    size_t len, cap;
+    bool failed;                /* an allocation failed; contents are partial */
+};
+
+void api_buf_init(struct api_buf *b);
+void api_buf_free(struct api_buf *b);
+void api_buf_append(struct api_buf *b, const char *s, size_t n);
+void api_buf_puts(struct api_buf *b, const char *s);
+void api_buf_printf(struct api_buf *b, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+/* Appends x in the shortest form that reads back as the same double
+ * ("%.17g" trimmed); NaN and infinities as JSON null. */
+void api_buf_number(struct api_buf *b, double x);
+
+#endif

@@ -1,0 +1,55 @@
+/*
+ * mesh_io.h -- reading meshes (OBJ, OFF, JSON) and direction fields, and
+ * writing OBJ outputs. Pure functions of bytes in memory.
+ */
+#ifndef API_MESH_IO_H
+#define API_MESH_IO_H
+
+#include <stddef.h>
+
+#include "api/buf.h"
+#include "api/error.h"
+#include "core/ap.h"
+
+/* A mesh that owns its arrays. */
+struct api_mesh {
+    int nv, nf;
+    double *xyz;                /* 3*nv */
+    int *tri;                   /* 3*nf, 0-based */
+};
+
+void api_mesh_free(struct api_mesh *m);         /* NULL-safe, idempotent */
+struct ap_mesh api_mesh_view(const struct api_mesh *m);
+
+enum api_mesh_format { API_FORMAT_UNKNOWN = 0, API_FORMAT_OBJ, API_FORMAT_OFF, API_FORMAT_JSON };
+
+/* Recognises a mesh by content: JSON ('{' first), OFF ("OFF" header) or OBJ. */
+enum api_mesh_format api_mesh_sniff(const char *text, size_t len);
+
+/* OBJ: "v x y z" and "f a b c" lines (a/b/c forms, negative relative ids and
+ * polygons fan-triangulated accepted), comments and other records ignored.
+ * Face ids are checked against the vertex count here only for syntax
+ * (0 is malformed); range is the core's check. Errors name the line. */
+bool api_mesh_read_obj(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
+bool api_mesh_read_off(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
+/* {"vertices": [[x,y,z],...], "faces": [[a,b,c],...]} given as text. */
+bool api_mesh_read_json(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
+/* Dispatches on api_mesh_sniff(). */
+bool api_mesh_read_any(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
+
+/* Directions: one "x y z" line per face, or a JSON array of [x,y,z]. Must
+ * hold exactly nf vectors (API_CODE_DIRECTIONS_COUNT otherwise). *out is a
+ * new array of 3*nf doubles. */
+bool api_directions_read(const char *text, size_t len, int nf, double **out,
+                         struct api_error *err);
+
+/* The input mesh with its UVs: v lines, vt lines, f v/vt lines. */
+void api_obj_write_uv(const struct ap_mesh *m, const double *uv, struct api_buf *out);
+/* The remeshed grid as an OBJ quad mesh (rows x cols vertices, quads). */
+void api_obj_write_grid(const struct ap_grid *g, struct api_buf *out);
+
+/* Reads a whole file (or stdin for "-") into a NUL-terminated buffer. This
+ * is the one I/O helper of api/, used by the CLI only. */
+bool api_read_file(const char *path, char **data, size_t *len, struct api_error *err);
+
+#endif

@@ -1,0 +1,24 @@
+/*
+ * polar_map.h -- Floater's polar map of a one-ring [F97], [N] "Polar map".
+ *
+ * θ_k = 3D angle at x̄ between x_k - x̄ and x_{k+1} - x̄ (atan2 of |a×b|, a·b),
+ * scaled by 2π/Σθ; ξ_k at distance |x_k - x̄| and cumulative scaled angle
+ * φ_k (φ_0 = 0); ξ(v̄) = 0.
+ */
+#ifndef AP_POLAR_MAP_H
+#define AP_POLAR_MAP_H
+
+/* Maps the closed ring x_ring[3k..3k+2], k < n, around centre xc. Writes
+ * xi[2k], xi[2k+1] and phi[k] (scaled cumulative angle, phi[0] = 0, in
+ * [0, 2π)). Returns the largest scaled sector angle, so the caller can refuse
+ * rings that are not star-shaped (an angle >= π). */
+double ap_polar_map(int n, const double xc[3], const double *x_ring, double *xi, double *phi);
+
+/* Expresses the 3D vector h3 of ring triangle (x̄, x_k, x_{k+1}) in the polar
+ * map [N] "Direction field": least-squares h3 = a (x_k - x̄) + b (x_{k+1} - x̄),
+ * h = a ξ_k + b ξ_{k+1}. Magnitude is kept; a zero vector stays zero. */
+void ap_direction_to_polar(const double xc[3], const double xk[3], const double xk1[3],
+                           const double h3[3], const double xik[2], const double xik1[2],
+                           double h[2]);
+
+#endif

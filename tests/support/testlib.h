@@ -1,0 +1,40 @@
+/*
+ * testlib.h -- the tiny harness every test program uses: a table of
+ * {name, fn}, 'ok N - name' / 'not ok N - name' lines, and a final
+ * 'N passed, M failed' line (tests/run.sh sums those).
+ */
+#ifndef TESTLIB_H
+#define TESTLIB_H
+
+#include <stdbool.h>
+
+struct test_case {
+    const char *name;           /* the property checked */
+    void (*fn)(void);
+};
+
+/* Inside a test: records a failed check (with file:line and message) and
+ * keeps going; the test fails if any check failed. */
+#define CHECK(cond, ...)                                                                           \
+    do {                                                                                           \
+        if (!(cond))                                                                               \
+            test_fail_at(__FILE__, __LINE__, #cond, __VA_ARGS__);                                  \
+    } while (0)
+
+void test_fail_at(const char *file, int line, const char *cond, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+/* Runs the table; returns the process exit status. argv[1], if given, runs
+ * only tests whose name contains it. */
+int test_main(int argc, char **argv, const struct test_case *cases, int ncases);
+
+/* The shared meshes folder (../shared/meshes from the repository root, or
+ * $AP_MESHES). */
+const char *test_meshes_dir(void);
+/* The repository root's build directory ($BUILD or "build"). */
+const char *test_build_dir(void);
+
+#endif
