@@ -8,6 +8,8 @@
 #ifndef AP_POLAR_MAP_H
 #define AP_POLAR_MAP_H
 
+#define AP_PI 3.14159265358979323846
+
 /* Maps the closed ring x_ring[3k..3k+2], k < n, around centre xc. Writes
  * xi[2k], xi[2k+1] and phi[k] (scaled cumulative angle, phi[0] = 0, in
  * [0, 2π)). Returns the largest scaled sector angle, so the caller can refuse
