@@ -1,5 +1,6 @@
 # anisoparam -- see README.md.
 #   make            release build: build/anisoparam (CLI), build/anisoparamd (daemon)
+#   make run        build, then start the daemon on 127.0.0.1:8080
 #   make test       every test; ends with an 'N passed, M failed' line
 #   make check      warnings as errors, layering and format checks, then the tests
 #   make sanitize   -fsanitize=address,undefined build into build/san, then the tests
@@ -40,7 +41,7 @@ BENCH_BIN  = $(patsubst tests/bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
 
 DAEMON = $(if $(SERVER_SRC),$(BUILD)/anisoparamd)
 
-.PHONY: all test check sanitize bench clean format layering tests-build
+.PHONY: all run test check sanitize bench clean format layering tests-build
 all: $(BUILD)/anisoparam $(DAEMON)
 
 $(BUILD)/obj/%.o: %.c
@@ -72,6 +73,10 @@ $(BUILD)/tests/http_%: $(BUILD)/obj/tests/http/%.o $(SUPPORT_OBJ) $(API_LIB) $(C
 $(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(SUPPORT_OBJ) $(API_LIB) $(CORE_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(CORE_LIBS) $(TEST_LIBS)
+
+# Builds, then runs the daemon in the foreground (flags via ARGS="--port 9000 ...").
+run: all
+	$(BUILD)/anisoparamd $(ARGS)
 
 tests-build: all $(UNIT_BIN) $(HTTP_BIN)
 

@@ -13,33 +13,33 @@
 /* Errors that arise above the core. Codes are part of the contract. */
 enum api_code {
     API_CODE_NONE = 0,
-    API_CODE_CORE,              /* see api_error.core */
-    API_CODE_MALFORMED_JSON,    /* 400 */
-    API_CODE_MALFORMED_OBJ,     /* 400 (OBJ or OFF syntax) */
-    API_CODE_MALFORMED_MULTIPART,   /* 400 */
-    API_CODE_MALFORMED_DIRECTIONS,  /* 400 */
-    API_CODE_DIRECTIONS_COUNT,  /* 400: not one direction per face */
-    API_CODE_BAD_PARAMETER,     /* 400 */
-    API_CODE_MISSING_MESH,      /* 400 */
-    API_CODE_NOT_FOUND,         /* 404 */
-    API_CODE_METHOD_NOT_ALLOWED,    /* 405 */
-    API_CODE_LENGTH_REQUIRED,   /* 411 */
-    API_CODE_BODY_TOO_LARGE,    /* 413 */
-    API_CODE_UNSUPPORTED_MEDIA, /* 415 */
-    API_CODE_TOO_MANY_VERTICES, /* 413 */
-    API_CODE_GRID_TOO_LARGE,    /* 400 */
-    API_CODE_NOT_ACCEPTABLE,    /* 406 */
-    API_CODE_QUEUE_FULL,        /* 503 */
-    API_CODE_SHUTTING_DOWN,     /* 503 */
-    API_CODE_TIMEOUT,           /* 504 */
-    API_CODE_INTERNAL,          /* 500: a bug */
+    API_CODE_CORE,                 /* see api_error.core */
+    API_CODE_MALFORMED_JSON,       /* 400 */
+    API_CODE_MALFORMED_OBJ,        /* 400 (OBJ or OFF syntax) */
+    API_CODE_MALFORMED_MULTIPART,  /* 400 */
+    API_CODE_MALFORMED_DIRECTIONS, /* 400 */
+    API_CODE_DIRECTIONS_COUNT,     /* 400: not one direction per face */
+    API_CODE_BAD_PARAMETER,        /* 400 */
+    API_CODE_MISSING_MESH,         /* 400 */
+    API_CODE_NOT_FOUND,            /* 404 */
+    API_CODE_METHOD_NOT_ALLOWED,   /* 405 */
+    API_CODE_LENGTH_REQUIRED,      /* 411 */
+    API_CODE_BODY_TOO_LARGE,       /* 413 */
+    API_CODE_UNSUPPORTED_MEDIA,    /* 415 */
+    API_CODE_TOO_MANY_VERTICES,    /* 413 */
+    API_CODE_GRID_TOO_LARGE,       /* 400 */
+    API_CODE_NOT_ACCEPTABLE,       /* 406 */
+    API_CODE_QUEUE_FULL,           /* 503 */
+    API_CODE_SHUTTING_DOWN,        /* 503 */
+    API_CODE_TIMEOUT,              /* 504 */
+    API_CODE_INTERNAL,             /* 500: a bug */
     API_CODE_COUNT
 };
 
 struct api_error {
     enum api_code code;
-    enum ap_status core;        /* when code == API_CODE_CORE */
-    long element;               /* face/vertex id the detail names, or -1 */
+    enum ap_status core; /* when code == API_CODE_CORE */
+    long element;        /* face/vertex id the detail names, or -1 */
     char detail[512];
 };
 
@@ -53,11 +53,10 @@ bool api_fail(struct api_error *err, enum api_code code, const char *fmt, ...)
 bool api_fail_core(struct api_error *err, const struct ap_error *core);
 
 int api_error_http_status(const struct api_error *err);
-const char *api_error_code(const struct api_error *err);     /* "index_out_of_range" */
+const char *api_error_code(const struct api_error *err); /* "index_out_of_range" */
 const char *api_error_title(const struct api_error *err);
 /* The RFC 9457 problem document: type, title, status, detail, code (and
  * element when known). */
-void api_error_problem_json(const struct api_error *err, const char *instance,
-                            struct api_buf *out);
+void api_error_problem_json(const struct api_error *err, const char *instance, struct api_buf *out);
 
 #endif

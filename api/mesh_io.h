@@ -14,11 +14,11 @@
 /* A mesh that owns its arrays. */
 struct api_mesh {
     int nv, nf;
-    double *xyz;                /* 3*nv */
-    int *tri;                   /* 3*nf, 0-based */
+    double *xyz; /* 3*nv */
+    int *tri;    /* 3*nf, 0-based */
 };
 
-void api_mesh_free(struct api_mesh *m);         /* NULL-safe, idempotent */
+void api_mesh_free(struct api_mesh *m); /* NULL-safe, idempotent */
 struct ap_mesh api_mesh_view(const struct api_mesh *m);
 
 enum api_mesh_format { API_FORMAT_UNKNOWN = 0, API_FORMAT_OBJ, API_FORMAT_OFF, API_FORMAT_JSON };
@@ -34,14 +34,24 @@ bool api_mesh_read_obj(const char *text, size_t len, struct api_mesh *out, struc
 bool api_mesh_read_off(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
 /* {"vertices": [[x,y,z],...], "faces": [[a,b,c],...]} given as text. */
 bool api_mesh_read_json(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
+/* The same from a parsed cJSON object; field names it in errors ("mesh"
+ * gives "mesh.faces[3][1] is not an integer"). */
+struct cJSON;
+bool api_mesh_from_cjson(const struct cJSON *obj, const char *field, struct api_mesh *out,
+                         struct api_error *err);
 /* Dispatches on api_mesh_sniff(). */
 bool api_mesh_read_any(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
 
 /* Directions: one "x y z" line per face, or a JSON array of [x,y,z]. Must
  * hold exactly nf vectors (API_CODE_DIRECTIONS_COUNT otherwise). *out is a
  * new array of 3*nf doubles. */
-bool api_directions_read(const char *text, size_t len, int nf, double **out,
-                         struct api_error *err);
+bool api_directions_read(const char *text, size_t len, int nf, double **out, struct api_error *err);
+
+/* The same from a parsed cJSON array of [x,y,z]; field names it in errors. */
+bool api_directions_from_cjson(const struct cJSON *arr, const char *field, int nf, double **out,
+                               struct api_error *err);
+/* Non-finite vectors (NaN, inf) are passed through: the core rejects them
+ * with AP_EDIRECTIONS naming the face. */
 
 /* The input mesh with its UVs: v lines, vt lines, f v/vt lines. */
 void api_obj_write_uv(const struct ap_mesh *m, const double *uv, struct api_buf *out);

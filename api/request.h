@@ -11,16 +11,16 @@
 #include "core/ap.h"
 
 struct api_limits {
-    long max_vertices;          /* 0 = unlimited */
-    int max_grid_rows, max_grid_cols;  /* 0 = unlimited */
+    long max_vertices;                /* 0 = unlimited */
+    int max_grid_rows, max_grid_cols; /* 0 = unlimited */
 };
 
 struct api_request {
-    struct api_mesh mesh;       /* owned */
-    double *directions;         /* owned, 3*nf, or NULL */
-    char *directions_text;      /* owned raw text to parse once nf is known, or NULL */
+    struct api_mesh mesh;  /* owned */
+    double *directions;    /* owned, 3*nf, or NULL */
+    char *directions_text; /* owned raw text to parse once nf is known, or NULL */
     size_t directions_len;
-    struct ap_options opts;     /* opts.directions points at directions */
+    struct ap_options opts; /* opts.directions points at directions */
     bool per_vertex;
     bool have_mesh;
 };
@@ -43,8 +43,7 @@ bool api_request_from_json(struct api_request *r, const char *body, size_t len,
 
 /* Final checks after all parts are in: a mesh is present, directions parse
  * and match the face count, limits hold. Sets opts.directions. */
-bool api_request_finish(struct api_request *r, const struct api_limits *lim,
-                        struct api_error *err);
+bool api_request_finish(struct api_request *r, const struct api_limits *lim, struct api_error *err);
 
 /* The result document (see README): identical for the CLI and the daemon. */
 void api_result_json(const struct ap_result *res, bool per_vertex, struct api_buf *out);

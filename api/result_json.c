@@ -1,0 +1,187 @@
+/*
+ * result_json.c -- the result document (issue 2 §4), identical for the CLI
+ * and the daemon. Field names, nesting and order follow the issue; extra
+ * fields come after the required ones of each object.
+ *
+ * Written by hand, streaming into an api_buf: a cJSON tree of a 1M-vertex
+ * result would hold millions of nodes (~64 bytes each plus a printed copy),
+ * several times the size and time of writing the numbers straight out.
+ *
+ * Symbols: beta_max = β_max(v̄), beta_eff = β_eff(v̄) = min(β, κ β_max)
+ * [G §3.2]; ids are 0-based; non-finite numbers print as null.
+ */
+#include "api/request.h"
+
+#include <stdint.h>
+
+static void key(struct api_buf *b, const char *k) /* ,"k": */
+{
+    api_buf_puts(b, k);
+}
+
+static void num(struct api_buf *b, const char *k, double x)
+{
+    key(b, k);
+    api_buf_number(b, x);
+}
+
+static void integer(struct api_buf *b, const char *k, long v)
+{
+    key(b, k);
+    api_buf_printf(b, "%ld", v);
+}
+
+static void put_int(struct api_buf *b, long v)
+{
+    char tmp[24];
+    int n = 0;
+    bool neg = v < 0;
+    unsigned long u = neg ? 0ul - (unsigned long)v : (unsigned long)v;
+    do {
+        tmp[sizeof tmp - 1 - n++] = (char)('0' + u % 10);
+        u /= 10;
+    } while (u);
+    if (neg)
+        tmp[sizeof tmp - 1 - n++] = '-';
+    api_buf_append(b, tmp + sizeof tmp - n, (size_t)n);
+}
+
+/* [[a,b],[c,d],...] from n tuples of width w. */
+static void tuples(struct api_buf *b, const double *x, size_t n, int w)
+{
+    api_buf_append(b, "[", 1);
+    for (size_t i = 0; i < n; i++) {
+        api_buf_append(b, i ? ",[" : "[", i ? 2 : 1);
+        for (int k = 0; k < w; k++) {
+            if (k)
+                api_buf_append(b, ",", 1);
+            api_buf_number(b, x[(size_t)w * i + (size_t)k]);
+        }
+        api_buf_append(b, "]", 1);
+    }
+    api_buf_append(b, "]", 1);
+}
+
+static void numbers(struct api_buf *b, const double *x, size_t n)
+{
+    api_buf_append(b, "[", 1);
+    for (size_t i = 0; i < n; i++) {
+        if (i)
+            api_buf_append(b, ",", 1);
+        api_buf_number(b, x[i]); /* NaN (boundary) and +inf (unbounded) -> null */
+    }
+    api_buf_append(b, "]", 1);
+}
+
+static void ints(struct api_buf *b, const int *x, size_t n)
+{
+    api_buf_append(b, "[", 1);
+    for (size_t i = 0; i < n; i++) {
+        if (i)
+            api_buf_append(b, ",", 1);
+        put_int(b, x[i]);
+    }
+    api_buf_append(b, "]", 1);
+}
+
+static void histogram(struct api_buf *b, const struct ap_stats *s)
+{
+    api_buf_puts(b, ",\"histogram\":[");
+    for (int i = 0; i < s->nbins && i < AP_HIST_BINS_MAX; i++) {
+        api_buf_puts(b, i ? ",{\"upper\":" : "{\"upper\":");
+        api_buf_number(b, s->bin_upper[i]);
+        integer(b, ",\"count\":", s->bin_count[i]);
+        api_buf_append(b, "}", 1);
+    }
+    api_buf_append(b, "]", 1);
+}
+
+void api_result_json(const struct ap_result *res, bool per_vertex, struct api_buf *out)
+{
+    size_t nv = res->nv > 0 ? (size_t)res->nv : 0;
+    size_t ns = res->grid.rows > 0 ? (size_t)res->grid.rows * (size_t)res->grid.cols : 0;
+    api_buf_reserve(out, nv * (per_vertex ? 82 : 42) + ns * 120 + 4096);
+    api_buf_puts(out, "{\"scheme\":");
+    api_buf_json_string(out, ap_scheme_name(res->scheme));
+    num(out, ",\"beta\":", res->beta);
+    num(out, ",\"clamp_factor\":", res->clamp_factor);
+    integer(out, ",\"mesh\":{\"vertices\":", res->nv);
+    integer(out, ",\"faces\":", res->nf);
+    integer(out, ",\"interior\":", res->n_interior);
+    integer(out, ",\"boundary\":", res->n_boundary);
+    key(out, "},\"corners\":");
+    ints(out, res->corners, 4);
+    key(out, ",\"uv\":");
+    tuples(out, res->uv, res->uv ? nv : 0, 2);
+
+    const struct ap_stats *bm = &res->beta_max_stats;
+    num(out, ",\"beta_max\":{\"min\":", bm->min);
+    num(out, ",\"median\":", bm->median);
+    num(out, ",\"mean\":", bm->mean);
+    num(out, ",\"max\":", bm->max);
+    integer(out, ",\"unbounded\":", bm->unbounded);
+    integer(out, ",\"clamped\":", bm->clamped);
+    histogram(out, bm);
+    if (per_vertex) {
+        key(out, ",\"per_vertex\":");
+        numbers(out, res->beta_max, res->beta_max ? nv : 0);
+    }
+    integer(out, ",\"count\":", bm->count);
+
+    const struct ap_stats *be = &res->beta_eff_stats;
+    num(out, "},\"beta_eff\":{\"min\":", be->min);
+    num(out, ",\"median\":", be->median);
+    num(out, ",\"max\":", be->max);
+    if (per_vertex) {
+        key(out, ",\"per_vertex\":");
+        numbers(out, res->beta_eff, res->beta_eff ? nv : 0);
+    }
+    num(out, ",\"mean\":", be->mean);
+    integer(out, ",\"count\":", be->count);
+    integer(out, ",\"clamped\":", be->clamped);
+
+    const struct ap_validity *va = &res->validity;
+    integer(out, "},\"validity\":{\"flipped\":", va->flipped);
+    integer(out, ",\"degenerate\":", va->degenerate);
+    integer(out, ",\"ears\":", va->ears);
+    key(out, ",\"ear_faces\":");
+    ints(out, va->ear_faces, va->ear_faces && va->ears > 0 ? (size_t)va->ears : 0);
+    num(out, ",\"min_signed_area\":", va->min_signed_area);
+    integer(out, ",\"outside\":", va->outside);
+    integer(out, ",\"negative_weights\":", res->negative_weights);
+
+    const struct ap_distortion *di = &res->distortion;
+    num(out, "},\"distortion\":{\"stretch_l2\":", di->stretch_l2);
+    num(out, ",\"stretch_linf\":", di->stretch_linf);
+    num(out, ",\"angle_mean\":", di->angle_mean);
+    num(out, ",\"angle_max\":", di->angle_max);
+    num(out, ",\"area_max\":", di->area_max);
+    num(out, ",\"along_field\":", di->along_field); /* NaN without a field -> null */
+
+    key(out, "},\"solver\":{\"name\":");
+    api_buf_json_string(out, res->solver_name ? res->solver_name : "");
+    num(out, ",\"residual\":", res->residual);
+
+    const struct ap_grid *g = &res->grid;
+    if (g->rows > 0 && g->cols > 0) {
+        integer(out, "},\"grid\":{\"rows\":", g->rows);
+        integer(out, ",\"cols\":", g->cols);
+        key(out, ",\"points\":");
+        tuples(out, g->points, g->points ? ns : 0, 3);
+        key(out, ",\"faces\":");
+        ints(out, g->face, g->face ? ns : 0);
+        key(out, ",\"bary\":");
+        tuples(out, g->bary, g->bary ? ns : 0, 3);
+        key(out, "}");
+    } else {
+        key(out, "},\"grid\":null");
+    }
+
+    const struct ap_timing *t = &res->ms;
+    num(out, ",\"timing_ms\":{\"validate\":", t->validate);
+    num(out, ",\"weights\":", t->weights);
+    num(out, ",\"solve\":", t->solve);
+    num(out, ",\"remesh\":", t->remesh);
+    num(out, ",\"total\":", t->total);
+    api_buf_puts(out, "}}\n");
+}

@@ -1,0 +1,65 @@
+# anisoparam container image: anisoparamd (the HTTP service) and anisoparam (the CLI).
+#
+#   docker build -f docker/Dockerfile -t anisoparam .        (from the repository root)
+#   docker run --rm -p 8080:8080 anisoparam
+#
+# Stage 1 builds with the same package script as the README and CI
+# (scripts/install-deps.sh --build); stage 2 is debian:12-slim with only the
+# shared libraries the two binaries load (checked with ldd on Debian 12).
+
+# ---------------------------------------------------------------- build stage
+FROM debian:12 AS build
+
+WORKDIR /src
+# The package script first, so that the package layer is cached across source edits.
+COPY scripts/install-deps.sh scripts/install-deps.sh
+RUN sh scripts/install-deps.sh --build && rm -rf /var/lib/apt/lists/*
+
+# The rest of the tree (.dockerignore keeps build/ and .git/ out).
+COPY . .
+RUN make -j"$(nproc)" BUILD=/src/build \
+ && strip /src/build/anisoparamd /src/build/anisoparam
+
+# -------------------------------------------------------------- runtime stage
+FROM debian:12-slim
+
+# Runtime libraries only (Debian 12 package names):
+#   libmicrohttpd12                          HTTP server (pulls libgnutls30)
+#   libcjson1                                JSON
+#   libumfpack5 libamd2 libsuitesparseconfig5 sparse LU (UMFPACK pulls libcholmod3 & co.)
+#   libopenblas0-pthread                     BLAS/LAPACK behind UMFPACK (provides libblas.so.3)
+#   busybox                                  `busybox wget` for the HEALTHCHECK (0.8 MB; curl
+#                                            would bring libcurl and a dozen libraries)
+RUN apt-get update \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
+        libmicrohttpd12 libcjson1 \
+        libumfpack5 libamd2 libsuitesparseconfig5 libopenblas0-pthread \
+        busybox \
+ && rm -rf /var/lib/apt/lists/* \
+ && groupadd --system --gid 10001 anisoparam \
+ && useradd --system --uid 10001 --gid 10001 --no-create-home --home-dir /nonexistent \
+        --shell /usr/sbin/nologin anisoparam
+
+COPY --from=build /src/build/anisoparamd /src/build/anisoparam /usr/local/bin/
+COPY examples/ /usr/share/anisoparam/examples/
+
+# Inside a container the service must listen on every interface; the other
+# settings keep the daemon's defaults (see `anisoparamd --help`) and can be
+# set with ANISOPARAM_* variables at `docker run -e` time.
+ENV ANISOPARAM_BIND=0.0.0.0 \
+    ANISOPARAM_PORT=8080
+
+# Numeric, so that Kubernetes' runAsNonRoot can verify it.
+USER 10001:10001
+WORKDIR /tmp
+EXPOSE 8080
+
+# SIGTERM drains: the daemon stops accepting, finishes and answers running and
+# queued jobs (up to --grace / ANISOPARAM_GRACE seconds), then exits 0. Give
+# `docker stop` a longer timeout than the grace: docker stop -t 40.
+STOPSIGNAL SIGTERM
+
+HEALTHCHECK --interval=15s --timeout=3s --start-period=5s --retries=3 \
+    CMD busybox wget -q -O /dev/null "http://127.0.0.1:${ANISOPARAM_PORT:-8080}/livez" || exit 1
+
+ENTRYPOINT ["/usr/local/bin/anisoparamd"]

@@ -1,0 +1,41 @@
+/*
+ * config.h -- the daemon's settings, from flags and ANISOPARAM_* environment
+ * variables (a flag wins over its variable, which wins over the default).
+ */
+#ifndef SRV_CONFIG_H
+#define SRV_CONFIG_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdio.h>
+
+enum srv_log_format { SRV_LOG_TEXT = 0, SRV_LOG_JSON };
+
+struct srv_config {
+    char bind[64];              /* IPv4 or IPv6 literal */
+    int port;                   /* 0 = ephemeral */
+    int workers;                /* solver threads */
+    int queue;                  /* pending-job limit */
+    int http_threads;           /* libmicrohttpd polling threads */
+    size_t max_body;            /* bytes */
+    long max_vertices;          /* 0 = unlimited */
+    int max_grid_rows, max_grid_cols;
+    double job_timeout;         /* seconds from arrival to answer */
+    double grace;               /* seconds to drain on SIGTERM */
+    double idle_timeout;        /* seconds an idle or stalled connection lives */
+    enum srv_log_format log_format;
+};
+
+enum srv_config_result { SRV_CONFIG_OK = 0, SRV_CONFIG_HELP, SRV_CONFIG_ERROR };
+
+void srv_config_defaults(struct srv_config *c);
+/* Applies the environment, then argv. On SRV_CONFIG_ERROR, err names the bad
+ * flag or variable and what was expected. */
+enum srv_config_result srv_config_load(struct srv_config *c, int argc, char **argv, char *err,
+                                       size_t errlen);
+void srv_config_usage(FILE *f);
+
+/* "256M", "1G", "4096", "64K" -> bytes. False on syntax or overflow. */
+bool srv_parse_size(const char *s, size_t *out);
+
+#endif

@@ -1,0 +1,37 @@
+/*
+ * http.h -- the libmicrohttpd front end: routes, body accumulation, content
+ * negotiation, and handing solves to the worker pool (suspend/resume).
+ */
+#ifndef SRV_HTTP_H
+#define SRV_HTTP_H
+
+#include <stdatomic.h>
+#include <stdbool.h>
+#include <stddef.h>
+
+#include "server/config.h"
+#include "server/job.h"
+#include "server/metrics.h"
+#include "server/worker_pool.h"
+
+struct srv_server {
+    struct srv_config cfg;
+    struct srv_pool *pool;
+    struct srv_metrics *metrics;
+    struct srv_jobs *jobs;
+    struct MHD_Daemon *mhd;
+    int listen_fd;              /* returned by quiesce; closed after stop */
+    atomic_int in_flight;       /* requests received and not yet completed */
+    atomic_bool draining;
+    const char *openapi;        /* the embedded OpenAPI document */
+    size_t openapi_len;
+};
+
+/* Starts listening; url receives "http://ADDR:PORT". False with err set. */
+bool srv_http_start(struct srv_server *s, char *url, size_t urllen, char *err, size_t errlen);
+/* Stops accepting connections; requests in progress go on. */
+void srv_http_quiesce(struct srv_server *s);
+/* Closes every connection; no job may be unanswered (suspended). */
+void srv_http_stop(struct srv_server *s);
+
+#endif

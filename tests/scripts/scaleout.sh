@@ -1,0 +1,328 @@
+#!/bin/sh
+# scaleout.sh -- the scale-out test of docker/compose.yaml, without Docker:
+# three anisoparamd processes on loopback behind a real nginx (Debian's
+# /usr/sbin/nginx) running docker/nginx.conf with only its upstream server
+# addresses replaced. Checks that
+#   1. a few hundred concurrent POST /v1/parameterize through nginx all
+#      answer 200 with a result document, identical whichever replica served;
+#   2. every replica served some of them (its own request log on stderr),
+#      and the replicas' 200s add up to the client's;
+#   3. SIGTERM to one replica in the middle of the run loses no request: it
+#      drains (answers what it had, exits 0) and nginx sends the rest elsewhere;
+#   4. when every replica left is full, the client gets 503 + Retry-After
+#      (passed through from a daemon, or nginx's own), never another error,
+#      and the service is live again afterwards.
+# Runs in a private network namespace (unshare -n) when it can, so that
+# nginx.conf's own `listen 8080` is used as it is and nothing collides with
+# other servers on this machine; otherwise the listen port is rewritten too.
+# Prints 'ok'/'not ok' lines and a final 'N passed, M failed'; exits non-zero
+# on any failure. A missing daemon, nginx or curl is a failure, not a skip.
+#
+#   BUILD=build sh tests/scripts/scaleout.sh
+#   knobs: SCALEOUT_REQUESTS (300), SCALEOUT_CONCURRENCY (8), SCALEOUT_OVERLOAD (48)
+
+if [ -z "${BASH_VERSION:-}" ]; then
+    exec bash "$0" "$@"
+fi
+set -u
+
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
+BUILD=${BUILD:-build}
+case $BUILD in /*) ;; *) BUILD=$PWD/$BUILD ;; esac
+DAEMON=$BUILD/anisoparamd
+NGINX_BIN=${NGINX_BIN:-/usr/sbin/nginx}
+unset NGINX   # nginx reads $NGINX as a list of inherited sockets
+CONF_SRC=$ROOT/docker/nginx.conf
+MESH=$ROOT/examples/patch.obj
+[ -f "$MESH" ] || MESH=$ROOT/../shared/meshes/nefertiti.obj
+REQUESTS=${SCALEOUT_REQUESTS:-300}
+CONC=${SCALEOUT_CONCURRENCY:-8}
+OVERLOAD=${SCALEOUT_OVERLOAD:-48}
+QUEUE=8               # per replica: capacity >= CONC even with one replica stopped
+NREP=3
+STOP=2                # the replica that gets SIGTERM mid-run
+
+pass=0
+fail=0
+ok() { echo "ok - $*"; pass=$((pass + 1)); }
+notok() { echo "not ok - $*"; fail=$((fail + 1)); }
+check() { # check COND-EXIT-STATUS MESSAGE
+    if [ "$1" -eq 0 ]; then ok "$2"; else notok "$2"; fi
+}
+alive() { # a running (not zombie) process
+    [ -r "/proc/$1/stat" ] && ! grep -q '^[0-9]* (.*) Z' "/proc/$1/stat"
+}
+wait_for() { # wait_for PID SECONDS: its exit status, or 137 after SIGKILL at the deadline
+    ( sleep "$2"; kill -KILL "$1" 2>/dev/null ) &
+    local w=$!
+    wait "$1"
+    local rc=$?
+    kill "$w" 2>/dev/null
+    wait "$w" 2>/dev/null
+    return $rc
+}
+finish() {
+    echo "$pass passed, $fail failed"
+    [ "$fail" -eq 0 ]
+    exit $?
+}
+
+# ---------------------------------------------------------------- prerequisites
+missing=""
+[ -x "$DAEMON" ] || missing="$missing $DAEMON (run make first)"
+[ -x "$NGINX_BIN" ] || { NGINX_BIN=$(command -v nginx 2>/dev/null || true); [ -n "$NGINX_BIN" ] && [ -x "$NGINX_BIN" ]; } \
+    || missing="$missing nginx (Debian package nginx-light: scripts/install-deps.sh)"
+command -v curl >/dev/null 2>&1 || missing="$missing curl (scripts/install-deps.sh)"
+[ -f "$CONF_SRC" ] || missing="$missing $CONF_SRC"
+[ -f "$MESH" ] || missing="$missing $MESH"
+if [ -n "$missing" ]; then
+    notok "scale-out test cannot run, missing:$missing"
+    finish
+fi
+
+# --------------------------------------------- private network namespace if possible
+if [ "${SCALEOUT_IN_NETNS:-}" != 1 ] && [ "${SCALEOUT_NO_NETNS:-}" != 1 ] \
+    && command -v unshare >/dev/null 2>&1 && command -v ip >/dev/null 2>&1 \
+    && unshare -n true 2>/dev/null; then
+    SCALEOUT_IN_NETNS=1 BUILD=$BUILD NGINX_BIN=$NGINX_BIN exec unshare -n bash "$0" "$@"
+fi
+NETNS=0
+if [ "${SCALEOUT_IN_NETNS:-}" = 1 ]; then
+    ip link set lo up || { notok "cannot bring up loopback in the network namespace"; finish; }
+    NETNS=1
+fi
+
+T0=$(date +%s.%N)
+elapsed() { awk -v a="$T0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }'; }
+
+TMP=$(mktemp -d /tmp/scaleout.XXXXXX)
+chmod 755 "$TMP"        # nginx's workers (nobody, when run as root) use temp files in it
+PIDS=()
+NGINX_PID=""
+cleanup() {
+    for p in "${PIDS[@]}" $NGINX_PID; do
+        kill -TERM "$p" 2>/dev/null
+    done
+    sleep 0.2
+    for p in "${PIDS[@]}" $NGINX_PID; do
+        kill -KILL "$p" 2>/dev/null
+    done
+    wait 2>/dev/null
+    if [ "$fail" -ne 0 ] && [ -z "${SCALEOUT_KEEP:-}" ]; then
+        for f in "$TMP"/r*.log "$TMP"/nginx/error.log; do
+            [ -f "$f" ] || continue
+            echo "--- last lines of $(basename "$f")"
+            tail -n 8 "$f"
+        done
+    fi
+    [ -n "${SCALEOUT_KEEP:-}" ] && echo "kept $TMP" || rm -rf "$TMP"
+}
+trap cleanup EXIT
+trap 'notok "interrupted"; finish' INT TERM
+
+# ---------------------------------------------------------------- three replicas
+ADDRS=()
+for i in $(seq 1 $NREP); do
+    "$DAEMON" --bind 127.0.0.1 --port 0 --workers 1 --queue $QUEUE --grace 30 \
+        2>"$TMP/r$i.log" &
+    PIDS[$i]=$!
+done
+for i in $(seq 1 $NREP); do
+    addr=""
+    for _ in $(seq 1 100); do
+        addr=$(sed -n 's|.*listening on http://\([^ /]*\).*|\1|p' "$TMP/r$i.log" | head -n 1)
+        [ -n "$addr" ] && break
+        alive "${PIDS[$i]}" || break
+        sleep 0.1
+    done
+    if [ -z "$addr" ]; then
+        notok "replica $i did not print 'listening on http://ADDR:PORT'"
+        finish
+    fi
+    ADDRS[$i]=$addr
+done
+ok "3 replicas listening on ${ADDRS[*]}"
+
+# ------------------------------------------- nginx with the repository's config
+mkdir -p "$TMP/nginx"
+chmod 755 "$TMP/nginx"
+CONF=$TMP/nginx/nginx.conf
+# Replace the address of the k-th `server` line between the markers with the
+# k-th replica's; everything else in the file stays as it is.
+awk -v addrs="${ADDRS[*]}" '
+    BEGIN { n = split(addrs, a, " ") }
+    /# BEGIN upstream-servers/ { inblock = 1; print; next }
+    /# END upstream-servers/   { inblock = 0 }
+    inblock && $1 == "server" { k++; if (k <= n) sub(/server[ \t]+[^ \t;]+/, "server " a[k]) }
+    { print }
+    END { if (k != n) { print "upstream block has " k " servers, expected " n > "/dev/stderr"; exit 1 } }
+' "$CONF_SRC" >"$CONF" || { notok "could not adapt $CONF_SRC"; finish; }
+NGPORT=8080
+if [ "$NETNS" -eq 0 ]; then
+    # Shared network: port 8080 may be taken. Rewrite the listen port as well.
+    for _ in $(seq 1 50); do
+        NGPORT=$((20000 + RANDOM % 20000))
+        (exec 3<>"/dev/tcp/127.0.0.1/$NGPORT") 2>/dev/null || break
+    done
+    sed -i "s/^\([[:space:]]*listen[[:space:]]\+\)8080;/\1127.0.0.1:$NGPORT;/" "$CONF"
+    echo "# no private network namespace (unshare -n): nginx listen port rewritten to $NGPORT"
+fi
+changed=$(diff "$CONF_SRC" "$CONF" | grep -c '^>')
+expect=$NREP
+[ "$NETNS" -eq 0 ] && expect=$((NREP + 1))
+check $([ "$changed" -eq "$expect" ]; echo $?) \
+    "nginx.conf adapted in $changed line(s): the upstream server addresses$([ "$NETNS" -eq 0 ] && echo ' and the listen port')"
+
+NGOPTS=(-p "$TMP/nginx/" -c "$CONF" -e "$TMP/nginx/error.log" -g "daemon off; pid $TMP/nginx/nginx.pid;")
+if ! "$NGINX_BIN" -t "${NGOPTS[@]}" >"$TMP/nginx/t.log" 2>&1; then
+    notok "nginx -t rejects the adapted docker/nginx.conf: $(tr '\n' ' ' <"$TMP/nginx/t.log")"
+    finish
+fi
+"$NGINX_BIN" "${NGOPTS[@]}" >"$TMP/nginx/access.log" 2>>"$TMP/nginx/error.log" &
+NGINX_PID=$!
+URL=http://127.0.0.1:$NGPORT
+up=1
+for _ in $(seq 1 100); do
+    [ "$(curl -s -o /dev/null -w '%{http_code}' --max-time 2 "$URL/livez")" = 200 ] && { up=0; break; }
+    alive "$NGINX_PID" || break
+    sleep 0.1
+done
+check $up "nginx ($NGINX_BIN) proxies GET /livez on port $NGPORT"
+[ $up -eq 0 ] || finish
+
+# --------------------------------------------- phase 1: concurrent load + SIGTERM
+QUERY='scheme=clamped&beta=0&grid=32x32'
+mkdir -p "$TMP/out"
+export URL MESH QUERY TMP
+post() { # post ID -> $TMP/out/ID.body, ID.status ("code seconds")
+    curl -s -o "$TMP/out/$1.body" -D "$TMP/out/$1.hdr" -w '%{http_code} %{time_total}\n' \
+        --max-time 60 -H 'Content-Type: model/obj' --data-binary @"$MESH" \
+        "$URL/v1/parameterize?$QUERY" >"$TMP/out/$1.tmp" 2>/dev/null
+    mv "$TMP/out/$1.tmp" "$TMP/out/$1.status"
+}
+export -f post
+
+echo "# phase 1: $REQUESTS requests, $CONC at a time, through nginx; SIGTERM to replica $STOP after $((REQUESTS / 3))"
+P1=$(date +%s.%N)
+seq 1 "$REQUESTS" | xargs -P "$CONC" -I{} bash -c 'post {}' &
+XARGS=$!
+stopped_at=""
+for _ in $(seq 1 1200); do
+    n=$(find "$TMP/out" -name '*.status' | wc -l)
+    if [ -z "$stopped_at" ] && [ "$n" -ge $((REQUESTS / 3)) ]; then
+        kill -TERM "${PIDS[$STOP]}"
+        stopped_at=$n
+    fi
+    alive "$XARGS" || break
+    sleep 0.05
+done
+wait_for "$XARGS" 120
+P1_SECS=$(awk -v a="$P1" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+
+# The stopped replica drains and exits 0, in bounded time.
+rc=""
+if [ -n "$stopped_at" ]; then
+    wait_for "${PIDS[$STOP]}" 40
+    rc=$?
+fi
+check $([ -n "$stopped_at" ]; echo $?) "SIGTERM sent to replica $STOP after $stopped_at answers"
+check $([ "$rc" = 0 ]; echo $?) "replica $STOP drained and exited 0 after SIGTERM (exit status ${rc:-still running})"
+unset 'PIDS[$STOP]'
+
+got=$(find "$TMP/out" -name '*.status' | wc -l)
+n200=$(cat "$TMP"/out/*.status 2>/dev/null | awk '$1 == 200' | wc -l)
+others=$(cat "$TMP"/out/*.status 2>/dev/null | awk '$1 != 200 { print $1 }' | sort | uniq -c | tr -s ' \n' ' ')
+check $([ "$got" -eq "$REQUESTS" ] && [ "$n200" -eq "$REQUESTS" ]; echo $?) \
+    "all $REQUESTS requests answered 200 ($n200 of $got${others:+; others:$others}) in ${P1_SECS} s"
+
+# Each body is a result document; all are the same up to timing_ms.
+bad=0
+first=""
+same=0
+for f in "$TMP"/out/*.body; do
+    if ! grep -q '"uv"' "$f"; then bad=$((bad + 1)); continue; fi
+    norm=$(tr -d ' \n' <"$f" | sed 's/"timing_ms":{[^}]*}//' | md5sum | cut -d' ' -f1)
+    [ -z "$first" ] && first=$norm
+    [ "$norm" = "$first" ] && same=$((same + 1))
+done
+check $([ "$bad" -eq 0 ]; echo $?) "every response is a JSON document with \"uv\" ($bad without)"
+check $([ "$same" -eq "$REQUESTS" ]; echo $?) \
+    "all $REQUESTS documents are identical apart from timing_ms ($same match the first)"
+
+# Per replica: its own request log lines on stderr (one per request).
+total=0
+counts=""
+every=0
+for i in $(seq 1 $NREP); do
+    c=$(grep -cE ' POST /v1/parameterize[^ ]* 200 |"path":"/v1/parameterize[^"]*","status":200' "$TMP/r$i.log")
+    c503=$(grep -cE ' POST /v1/parameterize[^ ]* 503 |"path":"/v1/parameterize[^"]*","status":503' "$TMP/r$i.log")
+    counts="$counts r$i=$c"
+    [ "$c503" -gt 0 ] && counts="$counts(+${c503}x503)"
+    total=$((total + c))
+    [ "$c" -gt 0 ] || every=1
+done
+drained=$(awk '/draining|drain/ { d = 1; next } d && / POST \/v1\/parameterize[^ ]* 200 / { n++ } END { print n + 0 }' "$TMP/r$STOP.log")
+check $every "every replica served some:$counts"
+check $([ "$total" -eq "$REQUESTS" ]; echo $?) \
+    "the replicas' 200s add up to the client's ($total = $REQUESTS); replica $STOP answered $drained after SIGTERM"
+ng=$(awk '$0 ~ /POST \/v1\/parameterize/ && $0 ~ / 200 / { sub(/.*upstream=/, ""); sub(/ .*/, ""); print }' \
+    "$TMP/nginx/access.log" | sort | uniq -c | awk '{ printf " %s:%s", $2, $1 }')
+echo "# nginx access log, upstream of each 200:$ng"
+
+# ------------------------------- phase 2: every replica left is full -> 503 + Retry-After
+# A heavier patch (a bumpy 121x121 height field, 14641 vertices) sent
+# $OVERLOAD at once to the two replicas left (capacity 2 x (1 + $QUEUE)).
+awk 'BEGIN { n = 121
+    for (j = 0; j < n; j++) for (i = 0; i < n; i++) {
+        x = i / (n - 1); y = j / (n - 1)
+        printf "v %.6f %.6f %.6f\n", x, y, 0.05 * sin(9 * x) * cos(7 * y) }
+    for (j = 0; j < n - 1; j++) for (i = 0; i < n - 1; i++) {
+        a = j * n + i + 1; b = a + 1; c = a + n; d = c + 1
+        printf "f %d %d %d\nf %d %d %d\n", a, b, d, a, d, c } }' >"$TMP/big.obj"
+mkdir -p "$TMP/over"
+export BIG=$TMP/big.obj
+over() {
+    curl -s -o "$TMP/over/$1.body" -D "$TMP/over/$1.hdr" -w '%{http_code}\n' --max-time 120 \
+        -H 'Content-Type: model/obj' --data-binary @"$BIG" \
+        "$URL/v1/parameterize?scheme=clamped&grid=128x128" >"$TMP/over/$1.status" 2>/dev/null
+}
+export -f over
+P2=$(date +%s.%N)
+seq 1 "$OVERLOAD" | xargs -P "$OVERLOAD" -I{} bash -c 'over {}'
+P2_SECS=$(awk -v a="$P2" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+o200=0; o503=0; oother=0; ra=0; fromd=0
+for i in $(seq 1 "$OVERLOAD"); do
+    s=$(cat "$TMP/over/$i.status" 2>/dev/null)
+    case $s in
+    200) o200=$((o200 + 1)) ;;
+    503)
+        o503=$((o503 + 1))
+        grep -qi '^retry-after: *[0-9]' "$TMP/over/$i.hdr" && ra=$((ra + 1))
+        grep -q 'upstream_unavailable' "$TMP/over/$i.body" || fromd=$((fromd + 1))
+        ;;
+    *) oother=$((oother + 1)) ;;
+    esac
+done
+check $([ "$o503" -gt 0 ] && [ "$oother" -eq 0 ] && [ "$ra" -eq "$o503" ]; echo $?) \
+    "overload: $OVERLOAD at once -> $o200 x 200, $o503 x 503 (all with Retry-After: $ra; $fromd passed through from a daemon), $oother other, in $P2_SECS s"
+live=1
+for _ in $(seq 1 100); do
+    [ "$(curl -s -o /dev/null -w '%{http_code}' --max-time 2 "$URL/livez")" = 200 ] && { live=0; break; }
+    sleep 0.1
+done
+s=$(curl -s -o /dev/null -w '%{http_code}' --max-time 60 -H 'Content-Type: model/obj' \
+    --data-binary @"$MESH" "$URL/v1/parameterize?$QUERY")
+check $([ $live -eq 0 ] && [ "$s" = 200 ]; echo $?) "after the overload the service is live and answers 200 again"
+
+# ---------------------------------------------------------------- clean stop
+for i in "${!PIDS[@]}"; do
+    kill -TERM "${PIDS[$i]}"
+done
+allzero=0
+for i in "${!PIDS[@]}"; do
+    wait_for "${PIDS[$i]}" 40 || allzero=1
+done
+PIDS=()
+check $allzero "the other replicas exit 0 on SIGTERM"
+echo "# total $(elapsed) s"
+finish

@@ -1,0 +1,324 @@
+/*
+ * test_alloc_fail.c -- the core's allocation-failure loop (STYLE "Tests"):
+ * fail the 1st, 2nd, ... allocation of ap_parameterize() until a run needs no
+ * more allocations than the countdown; every run that saw a failure returns
+ * AP_ENOMEM (or recovers and gives the same UVs), and none leaks.
+ *
+ * How: this program defines malloc, calloc, realloc and free itself, so the
+ * dynamic linker binds every call in the process to them (the core, libc,
+ * UMFPACK through SuiteSparse_config, OpenBLAS); they forward to glibc's
+ * exported __libc_malloc family. While armed they count the main thread's
+ * allocations, fail the chosen one (or, in "persistent" mode, every one from
+ * it on) and keep the set of blocks still live, so a leak is a block
+ * allocated during the call and not freed when it returns. No LD_PRELOAD,
+ * no Makefile change; glibc only.
+ */
+#include <math.h>
+#include <pthread.h>
+#include <stdbool.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "core/ap.h"
+#include "tests/support/mesh_gen.h"
+#include "tests/support/testlib.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define AP_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define AP_TEST_ASAN 1
+#endif
+#endif
+
+#ifndef AP_TEST_ASAN
+
+void *__libc_malloc(size_t n);
+void *__libc_calloc(size_t n, size_t size);
+void *__libc_realloc(void *p, size_t n);
+void __libc_free(void *p);
+
+/* ------------------------------------------------------- the interposer */
+
+#define LIVE_CAP (1u << 18)  /* open addressing, power of two */
+static void *live[LIVE_CAP]; /* NULL empty, TOMB deleted */
+static char tomb_;
+#define TOMB ((void *)&tomb_)
+static long live_count;
+
+static pthread_mutex_t lock = PTHREAD_MUTEX_INITIALIZER;
+static pthread_t main_thread;
+static bool armed, persistent, injected;
+static long countdown; /* the allocation number to fail, 1-based */
+static long seen;      /* allocations counted while armed */
+
+static size_t slot_of(const void *p)
+{
+    uintptr_t x = (uintptr_t)p;
+    x ^= x >> 17;
+    x *= 0xed5ad4bbU;
+    x ^= x >> 11;
+    return (size_t)x & (LIVE_CAP - 1);
+}
+
+static void live_add(void *p)
+{
+    size_t i = slot_of(p);
+    while (live[i] != NULL && live[i] != TOMB)
+        i = (i + 1) & (LIVE_CAP - 1);
+    live[i] = p;
+    live_count++;
+}
+
+static bool live_remove(void *p)
+{
+    size_t i = slot_of(p);
+    for (size_t probes = 0; live[i] != NULL && probes < LIVE_CAP; probes++) {
+        if (live[i] == p) {
+            live[i] = TOMB;
+            live_count--;
+            return true;
+        }
+        i = (i + 1) & (LIVE_CAP - 1);
+    }
+    return false;
+}
+
+static void live_clear(void)
+{
+    memset(live, 0, sizeof live);
+    live_count = 0;
+}
+
+/* Called with lock held: should this allocation fail? */
+static bool should_fail(void)
+{
+    if (!armed || !pthread_equal(pthread_self(), main_thread))
+        return false;
+    seen++;
+    if (seen == countdown || (persistent && seen > countdown)) {
+        injected = true;
+        return true;
+    }
+    return false;
+}
+
+static bool tracking(void)
+{
+    return armed && pthread_equal(pthread_self(), main_thread);
+}
+
+void *malloc(size_t n)
+{
+    pthread_mutex_lock(&lock);
+    void *p = should_fail() ? NULL : __libc_malloc(n);
+    if (p && tracking())
+        live_add(p);
+    pthread_mutex_unlock(&lock);
+    return p;
+}
+
+void *calloc(size_t n, size_t size)
+{
+    pthread_mutex_lock(&lock);
+    void *p = should_fail() ? NULL : __libc_calloc(n, size);
+    if (p && tracking())
+        live_add(p);
+    pthread_mutex_unlock(&lock);
+    return p;
+}
+
+void *realloc(void *p, size_t n)
+{
+    if (p && n == 0) {
+        free(p);
+        return NULL;
+    }
+    pthread_mutex_lock(&lock);
+    void *q = NULL;
+    if (!should_fail()) {
+        q = __libc_realloc(p, n);
+        if (q) {
+            bool was = p ? live_remove(p) : tracking();
+            if (was)
+                live_add(q);
+        }
+    }
+    pthread_mutex_unlock(&lock);
+    return q;
+}
+
+void free(void *p)
+{
+    if (!p)
+        return;
+    pthread_mutex_lock(&lock);
+    live_remove(p);
+    __libc_free(p);
+    pthread_mutex_unlock(&lock);
+}
+
+static void arm(long k, bool persist)
+{
+    pthread_mutex_lock(&lock);
+    live_clear();
+    countdown = k;
+    persistent = persist;
+    injected = false;
+    seen = 0;
+    armed = true;
+    pthread_mutex_unlock(&lock);
+}
+
+static void disarm(void)
+{
+    pthread_mutex_lock(&lock);
+    armed = false;
+    pthread_mutex_unlock(&lock);
+}
+
+static long live_now(void)
+{
+    pthread_mutex_lock(&lock);
+    long n = live_count;
+    pthread_mutex_unlock(&lock);
+    return n;
+}
+
+/* -------------------------------------------------------------- the loop */
+
+struct setup {
+    const char *name;
+    enum ap_scheme scheme;
+    double beta;
+    int grid;
+    bool corners;
+};
+
+static void failure_loop(const struct setup *su, bool persist)
+{
+    struct test_mesh tm;
+    CHECK(test_mesh_square(7, 0.15, 77, &tm) == 0, "out of memory");
+    double *h = test_field_radial(&tm, NULL, 1.0);
+    struct ap_mesh m = test_mesh_view(&tm);
+    struct ap_options o;
+    ap_options_init(&o);
+    o.scheme = su->scheme;
+    o.beta = su->beta;
+    o.directions = h;
+    o.grid_rows = o.grid_cols = su->grid;
+    if (su->corners) {
+        o.has_corners = true;
+        test_square_corners(7, o.corners);
+    }
+    struct ap_result ref, res;
+    struct ap_error err;
+    /* Warm-up outside the window: one-time allocations of the libraries
+     * (OpenBLAS buffers, locale) happen here. */
+    enum ap_status st = ap_parameterize(&m, &o, &ref, &err);
+    CHECK(st == AP_OK, "%s: reference run: %s", su->name, ap_status_code(st));
+    if (st != AP_OK) {
+        free(h);
+        test_mesh_free(&tm);
+        return;
+    }
+    int enomem = 0, recovered = 0;
+    long k;
+    for (k = 1; k < 100000; k++) {
+        memset(&res, 0, sizeof res);
+        memset(&err, 0, sizeof err);
+        arm(k, persist);
+        st = ap_parameterize(&m, &o, &res, &err);
+        long leaked = live_now();
+        bool hit = injected;
+        long total = seen;
+        disarm();
+        if (!hit) {
+            CHECK(st == AP_OK, "%s: clean run (%ld allocations): %s", su->name, total,
+                  ap_status_code(st));
+            ap_result_free(&res);
+            CHECK(live_now() == 0, "%s: clean run leaks %ld blocks", su->name, live_now());
+            printf("# %s (%s): %ld allocations; %d runs returned AP_ENOMEM, %d recovered\n",
+                   su->name, persist ? "persistent" : "one-shot", total, enomem, recovered);
+            break;
+        }
+        if (st == AP_ENOMEM) {
+            enomem++;
+            CHECK(leaked == 0, "%s: failing allocation %ld: AP_ENOMEM but %ld blocks leaked",
+                  su->name, k, leaked);
+            CHECK(err.status == AP_ENOMEM, "%s: allocation %ld: err.status %d", su->name, k,
+                  (int)err.status);
+            CHECK(res.uv == NULL && res.beta_max == NULL && res.grid.points == NULL,
+                  "%s: allocation %ld: failed call left arrays in res", su->name, k);
+        } else if (st == AP_OK) {
+            /* A library that recovers from a failed allocation is fine if
+             * the answer is the same and nothing leaks. */
+            recovered++;
+            double worst = 0;
+            for (int i = 0; i < 2 * tm.nv; i++)
+                worst = fmax(worst, fabs(res.uv[i] - ref.uv[i]));
+            CHECK(worst <= 1e-12, "%s: allocation %ld failed, run recovered, UVs differ by %.3g",
+                  su->name, k, worst);
+            ap_result_free(&res);
+            CHECK(live_now() == 0 && leaked >= 0, "%s: allocation %ld: recovered run leaks",
+                  su->name, k);
+        } else {
+            CHECK(false, "%s: failing allocation %ld returned %s (%s), want AP_ENOMEM", su->name, k,
+                  ap_status_code(st), err.detail);
+            CHECK(leaked == 0, "%s: allocation %ld: %ld blocks leaked", su->name, k, leaked);
+        }
+    }
+    CHECK(enomem > 0, "%s: no run returned AP_ENOMEM (interposition not working?)", su->name);
+    ap_result_free(&ref);
+    free(h);
+    test_mesh_free(&tm);
+}
+
+static const struct setup SETUPS[] = {
+    {"clamped, β=10, 9x9 grid, explicit corners", AP_SCHEME_CLAMPED, 10, 9, true},
+    {"conservative, β=100, no grid", AP_SCHEME_CONSERVATIVE, 100, 0, false},
+    {"floater1997, 5x5 grid", AP_SCHEME_FLOATER1997, 0, 5, false},
+};
+
+static void test_one_shot(void)
+{
+    for (size_t i = 0; i < sizeof SETUPS / sizeof *SETUPS; i++)
+        failure_loop(&SETUPS[i], false);
+}
+
+static void test_persistent(void)
+{
+    for (size_t i = 0; i < sizeof SETUPS / sizeof *SETUPS; i++)
+        failure_loop(&SETUPS[i], true);
+}
+
+#endif /* AP_TEST_ASAN */
+
+#ifdef AP_TEST_ASAN
+/* AddressSanitizer owns malloc and cannot be interposed again; it checks
+ * leaks itself. The loop runs in the normal build (make test). */
+static void test_skipped(void)
+{
+    printf("# SKIP: the allocation-failure loop needs its own malloc; not under ASan\n");
+}
+
+int main(int argc, char **argv)
+{
+    static const struct test_case cases[] = {
+        {"allocation-failure loop skipped under AddressSanitizer", test_skipped},
+    };
+    return test_main(argc, argv, cases, 1);
+}
+#else
+int main(int argc, char **argv)
+{
+    main_thread = pthread_self();
+    static const struct test_case cases[] = {
+        {"allocation failure (one at a time): AP_ENOMEM, nothing leaks", test_one_shot},
+        {"allocation failure (all from the Nth on): AP_ENOMEM, nothing leaks", test_persistent},
+    };
+    return test_main(argc, argv, cases, (int)(sizeof cases / sizeof *cases));
+}
+#endif
