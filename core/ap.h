@@ -40,6 +40,7 @@ enum ap_status {
     AP_EPOLAR = 17,             /* a one-ring's polar map is not star-shaped */
     AP_ESOLVE = 18,             /* the sparse solver failed or the system is singular */
     AP_ELIMIT = 19,             /* over a configured size limit */
+    AP_EGENUS = 20,             /* one boundary loop, but handles: not a disk */
     AP_STATUS_COUNT
 };
 

@@ -12,6 +12,11 @@
  * b_u, b_v  right-hand sides (boundary UVs weighted by α)
  * residual  max over u, v of ||A x - b||_2 / ||b||_2 (||r||_2 when ||b|| = 0)
  *
+ * Failures are AP_ESOLVE with UMFPACK's status number and meaning (a zero
+ * pivot is "singular matrix"), a non-finite weight or solution naming the
+ * vertex, or a residual above MAX_RESIDUAL; UMFPACK running out of memory is
+ * AP_ENOMEM. uv is written only on success.
+ *
  * Choice of UMFPACK settings, measured 2026-12-13 with a throwaway driver in
  * /tmp on this 2-core machine (UMFPACK 5.7.9, OpenBLAS 0.3.21 pthread, -O2): flat n x n
  * grid, random diagonals, mean-value weights. Seconds for symbolic + numeric
@@ -54,6 +59,10 @@
 #include <math.h>
 #include <stdlib.h>
 #include <umfpack.h>
+
+/* A relative residual above this is not a solution: a well-posed system of
+ * convex weights gives ~1e-15, so only a numerically singular A gets here. */
+#define MAX_RESIDUAL 1e-6
 
 #define STR_(x) #x
 #define STR(x)  STR_(x)
@@ -263,6 +272,7 @@ enum ap_status ap_solve_interior(const struct ap_topology *t, const double *alph
         st = umfpack_failure(err, "numeric factorization", status);
         goto out_free;
     }
+    double rcond = info[UMFPACK_RCOND];
     for (int c = 0; c < 2; c++) {
         status = umfpack_dl_solve(UMFPACK_At, s.Ap, s.Aj, s.Ax, x + c * s.n, s.b + c * s.n, numeric,
                                   control, info);
@@ -283,6 +293,13 @@ enum ap_status ap_solve_interior(const struct ap_topology *t, const double *alph
     /* The residual is of A (not A^T): our CSR rows are A's rows. */
     double ru = relative_residual(&s, x, s.b);
     double rv = relative_residual(&s, x + s.n, s.b + s.n);
+    if (!(fmax(ru, rv) <= MAX_RESIDUAL)) {
+        st = ap_error_set(err, AP_ESOLVE, -1,
+                          "UMFPACK solution is inaccurate: relative residual %.3g (u) / %.3g (v), "
+                          "estimated reciprocal condition number %.3g",
+                          ru, rv, rcond);
+        goto out_free;
+    }
     *residual = fmax(ru, rv);
     for (long r = 0; r < s.n; r++) {
         int v = t->interior_vertex[r];

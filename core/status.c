@@ -32,6 +32,7 @@ static const struct {
     [AP_EPOLAR] = {"degenerate_ring", "a vertex's one-ring cannot be flattened star-shaped"},
     [AP_ESOLVE] = {"solver_failed", "the sparse linear solve failed"},
     [AP_ELIMIT] = {"limit_exceeded", "the input is over a configured limit"},
+    [AP_EGENUS] = {"not_a_disk", "the patch has handles: it is not a topological disk"},
 };
 
 const char *ap_status_code(enum ap_status st)

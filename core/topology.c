@@ -33,7 +33,7 @@
  * components, the lowest vertex not connected to vertex 0; for extra
  * boundary loops, the lowest vertex on a loop other than the one through the
  * lowest boundary vertex; -1 for a closed surface or a one-loop patch with
- * handles (reported as AP_EBOUNDARIES: V-E+F = 1 - 2g != 1, not a disk).
+ * handles (reported as AP_EGENUS: V-E+F = 1 - 2g != 1, not a disk).
  */
 #include "core/topology.h"
 
@@ -365,38 +365,51 @@ static enum ap_status build_rings(const struct ap_mesh *m, struct ap_topology *t
     return AP_OK;
 }
 
-/* One connected component, by breadth-first search over the rings. queue
- * and mark are nv ints, mark zero on entry. */
-static enum ap_status check_connected(const struct ap_topology *t, int *queue, int *mark,
+static int find_root(int *parent, int v)
+{
+    while (parent[v] != v) {
+        parent[v] = parent[parent[v]]; /* path halving */
+        v = parent[v];
+    }
+    return v;
+}
+
+/* One connected component: union-find over the ring edges, each root the
+ * smallest vertex of its set, so vertex 0's component is rooted at 0.
+ * parent and count are nv ints; count is used only to report sizes. */
+static enum ap_status check_connected(const struct ap_topology *t, int *parent, int *count,
                                       struct ap_error *err)
 {
-    int comps = 0, other = -1, sizes[LIST_MAX];
-    for (int s = 0; s < t->nv; s++) {
-        int head = 0, tail = 0;
-        if (mark[s])
-            continue;
-        comps++;
-        if (comps == 2)
-            other = s;
-        mark[s] = comps;
-        queue[tail++] = s;
-        while (head < tail) {
-            int v = queue[head++];
-            for (int j = t->ring_start[v]; j < t->ring_start[v + 1]; j++) {
-                int w = t->ring_vert[j];
-                if (!mark[w]) {
-                    mark[w] = comps;
-                    queue[tail++] = w;
-                }
-            }
-        }
-        if (comps <= LIST_MAX)
-            sizes[comps - 1] = tail;
-        if (comps == 1 && tail == t->nv)
-            return AP_OK;
-    }
+    int comps = 0, other = -1, sizes[LIST_MAX], n = 0;
     char list[LIST_MAX * 12 + 8];
-    list_ids(list, sizeof list, sizes, comps < LIST_MAX ? comps : LIST_MAX, comps);
+
+    for (int v = 0; v < t->nv; v++) {
+        parent[v] = v;
+        for (int j = t->ring_start[v]; j < t->ring_start[v + 1]; j++) {
+            int w = t->ring_vert[j], rv, rw;
+            if (w > v)
+                continue; /* each edge once, from its larger end */
+            rv = find_root(parent, v);
+            rw = find_root(parent, w);
+            if (rv != rw)
+                parent[rv > rw ? rv : rw] = rv > rw ? rw : rv;
+        }
+    }
+    for (int v = 0; v < t->nv; v++) {
+        if (parent[v] == v)
+            comps++;
+        if (other < 0 && find_root(parent, v) != 0)
+            other = v;
+    }
+    if (comps == 1)
+        return AP_OK;
+    memset(count, 0, (size_t)t->nv * sizeof *count);
+    for (int v = 0; v < t->nv; v++)
+        count[find_root(parent, v)]++;
+    for (int v = 0; v < t->nv && n < LIST_MAX; v++)
+        if (parent[v] == v)
+            sizes[n++] = count[v];
+    list_ids(list, sizeof list, sizes, n, comps);
     return ap_error_set(err, AP_ECOMPONENTS, other,
                         "the mesh has %d connected components (%s vertices); vertex %d is not "
                         "connected to vertex 0",
@@ -447,10 +460,10 @@ static enum ap_status walk_loop(const struct ap_mesh *m, struct ap_topology *t, 
                             "V-E+F = %ld, a disk has 1; holes must be filled or the patch cut",
                             loops, list, chi);
     }
-    /* One loop and connected, so chi = 1 - 2g. No status names handles; a
-     * patch with one is not a disk and its map would overlap itself. */
+    /* One loop and connected, so chi = 1 - 2g: a patch with handles is not
+     * a disk and its map would overlap itself. */
     if (chi != 1)
-        return ap_error_set(err, AP_EBOUNDARIES, -1,
+        return ap_error_set(err, AP_EGENUS, -1,
                             "the mesh has 1 boundary loop but Euler characteristic V-E+F = %ld, a "
                             "disk has 1: the patch has %ld handle(s) and must be cut to a disk",
                             chi, (1 - chi) / 2);

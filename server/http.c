@@ -622,7 +622,14 @@ bool srv_http_start(struct srv_server *s, char *url, size_t urllen, char *err, s
     struct sockaddr_in sin;
     struct sockaddr_in6 sin6;
     struct sockaddr *sa;
-    unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_EPOLL | MHD_ALLOW_SUSPEND_RESUME |
+    /* A small pool of internal polling threads (--http-threads) with
+     * poll(), not epoll: libmicrohttpd 0.9.75's edge-triggered epoll mode
+     * misses a client's FIN that arrives with the last bytes of a truncated
+     * body, leaving the request open until the idle timeout (measured: 782
+     * of 800 truncated requests stuck; 0 of 1000 with poll). With a few
+     * dozen connections per thread poll costs the same. TURBO: read and
+     * write before asking whether the socket is ready. */
+    unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_POLL | MHD_ALLOW_SUSPEND_RESUME |
                      MHD_USE_ITC | MHD_USE_TURBO | MHD_USE_ERROR_LOG;
     bool v6 = false;
     memset(&sin, 0, sizeof sin);

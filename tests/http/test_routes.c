@@ -272,8 +272,7 @@ static void test_chunked_within_limit_solves(void)
 
 static void test_413_too_many_vertices(void)
 {
-    /* 101 x 101 = 10201 vertices is under 64K? No: build a small-text mesh
-     * over the vertex limit of a second daemon instead. */
+    /* A second daemon whose vertex limit is below the 9-vertex fixture. */
     struct http_daemon d2;
     const char *args[] = {"--max-vertices", "4", NULL};
     CHECK(http_daemon_start(&d2, args), "second daemon");
@@ -410,17 +409,37 @@ static void test_422_closed_surface(void)
     check_fixture_422("http_closed.obj", "closed_surface");
 }
 
+/* The anisoparam_requests_in_flight gauge (the /metrics request itself
+ * counts one). */
+static long in_flight(void)
+{
+    struct http_resp r;
+    long v = -1;
+    if (http_get(&D, "/metrics", &r) == 200) {
+        const char *p = strstr(r.body, "\nanisoparam_requests_in_flight ");
+        if (p)
+            v = atol(p + strlen("\nanisoparam_requests_in_flight "));
+    }
+    http_resp_free(&r);
+    return v;
+}
+
 static void test_truncated_body_then_close(void)
 {
     /* Content-Length promises 5000 bytes, 100 arrive, then the client
-     * closes. The daemon must shrug it off. */
+     * closes; 50 times. The daemon must notice each close (no request left
+     * open) and shrug it off. */
     char req[1024];
     int k = snprintf(req, sizeof req,
                      "POST /v1/parameterize HTTP/1.1\r\nHost: x\r\nContent-Type: model/obj\r\n"
                      "Content-Length: 5000\r\n\r\n");
     memcpy(req + k, tiny, 100);
-    CHECK(http_raw_send_close(D.port, req, (size_t)k + 100), "send");
-    http_sleep_ms(100);
+    for (int i = 0; i < 50; i++)
+        CHECK(http_raw_send_close(D.port, req, (size_t)k + 100), "send %d", i);
+    double until = http_now() + 2;
+    while (in_flight() != 1 && http_now() < until)
+        http_sleep_ms(20);
+    CHECK(in_flight() == 1, "%ld requests still open after their clients left", in_flight() - 1);
     CHECK(http_daemon_alive(&D), "daemon died");
     CHECK(http_get(&D, "/livez", NULL) == 200, "livez after truncated body");
     struct http_resp r;

@@ -52,14 +52,14 @@ check() { # check COND-EXIT-STATUS MESSAGE
 alive() { # a running (not zombie) process
     [ -r "/proc/$1/stat" ] && ! grep -q '^[0-9]* (.*) Z' "/proc/$1/stat"
 }
-wait_for() { # wait_for PID SECONDS: its exit status, or 137 after SIGKILL at the deadline
-    ( sleep "$2"; kill -KILL "$1" 2>/dev/null ) &
-    local w=$!
+wait_for() { # wait_for PID SECONDS: its exit status (137 if it had to be killed at the deadline)
+    local i
+    for ((i = 0; i < $2 * 10; i++)); do
+        alive "$1" || break
+        sleep 0.1
+    done
+    alive "$1" && kill -KILL "$1" 2>/dev/null
     wait "$1"
-    local rc=$?
-    kill "$w" 2>/dev/null
-    wait "$w" 2>/dev/null
-    return $rc
 }
 finish() {
     echo "$pass passed, $fail failed"
@@ -100,6 +100,7 @@ chmod 755 "$TMP"        # nginx's workers (nobody, when run as root) use temp fi
 PIDS=()
 NGINX_PID=""
 cleanup() {
+    [ "$BASHPID" = "$$" ] || return 0     # never from a subshell
     for p in "${PIDS[@]}" $NGINX_PID; do
         kill -TERM "$p" 2>/dev/null
     done
@@ -190,50 +191,122 @@ done
 check $up "nginx ($NGINX_BIN) proxies GET /livez on port $NGPORT"
 [ $up -eq 0 ] || finish
 
-# --------------------------------------------- phase 1: concurrent load + SIGTERM
-QUERY='scheme=clamped&beta=0&grid=32x32'
-mkdir -p "$TMP/out"
-export URL MESH QUERY TMP
-post() { # post ID -> $TMP/out/ID.body, ID.status ("code seconds")
-    curl -s -o "$TMP/out/$1.body" -D "$TMP/out/$1.hdr" -w '%{http_code} %{time_total}\n' \
-        --max-time 60 -H 'Content-Type: model/obj' --data-binary @"$MESH" \
-        "$URL/v1/parameterize?$QUERY" >"$TMP/out/$1.tmp" 2>/dev/null
-    mv "$TMP/out/$1.tmp" "$TMP/out/$1.status"
+export URL MESH TMP
+# A heavier patch: a bumpy 121x121 height field (14641 vertices, ~0.5 MB of OBJ).
+BIG=$TMP/big.obj
+awk 'BEGIN { n = 121
+    for (j = 0; j < n; j++) for (i = 0; i < n; i++) {
+        x = i / (n - 1); y = j / (n - 1)
+        printf "v %.6f %.6f %.6f\n", x, y, 0.05 * sin(9 * x) * cos(7 * y) }
+    for (j = 0; j < n - 1; j++) for (i = 0; i < n - 1; i++) {
+        a = j * n + i + 1; b = a + 1; c = a + n; d = c + 1
+        printf "f %d %d %d\nf %d %d %d\n", a, b, d, a, d, c } }' >"$BIG"
+export BIG
+# send DIR ID MESH QUERY -> DIR/ID.body, ID.hdr, ID.status ("code seconds")
+send() {
+    curl -s -o "$TMP/$1/$2.body" -D "$TMP/$1/$2.hdr" -w '%{http_code} %{time_total}\n' \
+        --max-time 120 -H 'Content-Type: model/obj' --data-binary @"$3" \
+        "$URL/v1/parameterize?$4" >"$TMP/$1/$2.tmp" 2>/dev/null
+    mv "$TMP/$1/$2.tmp" "$TMP/$1/$2.status"
 }
-export -f post
+export -f send
+secs_since() { awk -v a="$1" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }'; }
+metric() { # metric ADDR NAME: a gauge's value from a replica's /metrics
+    curl -s --max-time 2 "http://$1/metrics" | awk -v n="$2" '$1 == n { print $2; exit }'
+}
+count_log() { # count_log FILE STATUS: request log lines of POST /v1/parameterize with STATUS
+    grep -cE " POST /v1/parameterize[^ ]* $2 |\"path\":\"/v1/parameterize[^\"]*\",\"status\":$2" "$1"
+}
 
-echo "# phase 1: $REQUESTS requests, $CONC at a time, through nginx; SIGTERM to replica $STOP after $((REQUESTS / 3))"
-P1=$(date +%s.%N)
-seq 1 "$REQUESTS" | xargs -P "$CONC" -I{} bash -c 'post {}' &
+# ------------------- phase 1: more than all replicas can hold -> 503 + Retry-After
+# $OVERLOAD heavy requests at once against 3 x (1 worker + $QUEUE queued).
+mkdir -p "$TMP/over"
+echo "# phase 1: $OVERLOAD heavy requests at once (14641 vertices, 128x128 grid)"
+P=$(date +%s.%N)
+seq 1 "$OVERLOAD" | xargs -P "$OVERLOAD" -I{} bash -c 'send over {} "$BIG" "scheme=clamped&grid=128x128"'
+OVER_SECS=$(secs_since "$P")
+o200=0; o503=0; oother=0; ra=0; fromd=0
+for i in $(seq 1 "$OVERLOAD"); do
+    s=$(cut -d' ' -f1 "$TMP/over/$i.status" 2>/dev/null)
+    case $s in
+    200) o200=$((o200 + 1)) ;;
+    503)
+        o503=$((o503 + 1))
+        grep -qi '^retry-after: *[0-9]' "$TMP/over/$i.hdr" && grep -qi '^content-type: *application/problem+json' \
+            "$TMP/over/$i.hdr" && ra=$((ra + 1))
+        grep -q 'upstream_unavailable' "$TMP/over/$i.body" || fromd=$((fromd + 1))
+        ;;
+    *) oother=$((oother + 1)) ;;
+    esac
+done
+check $([ "$o503" -gt 0 ] && [ "$oother" -eq 0 ] && [ "$ra" -eq "$o503" ] && [ "$o200" -gt 0 ]; echo $?) \
+    "all full: $o200 x 200, $o503 x 503 + Retry-After + problem+json ($ra), $oother other, in $OVER_SECS s"
+check $([ "$fromd" -gt 0 ]; echo $?) \
+    "a daemon's own 503 reaches the client through nginx ($fromd of $o503; the rest are nginx's, once it had marked every replica failed)"
+# nginx leaves a failed replica out for fail_timeout (5 s); then all serve again.
+sleep 5.5
+s=$(curl -s -o /dev/null -w '%{http_code}' --max-time 60 -H 'Content-Type: model/obj' \
+    --data-binary @"$MESH" "$URL/v1/parameterize")
+check $([ "$s" = 200 ]; echo $?) "after the overload the service answers 200 again"
+base=()
+for i in $(seq 1 $NREP); do
+    base[$i]=$(count_log "$TMP/r$i.log" 200)
+done
+
+# ----------------------------------- phase 2: concurrent load, SIGTERM to one replica
+QUERY='scheme=clamped&beta=0&grid=32x32'
+export QUERY
+mkdir -p "$TMP/out" "$TMP/slow"
+echo "# phase 2: $REQUESTS requests, $CONC at a time; at $((REQUESTS / 3)) answers, 6 heavy ones, then SIGTERM to replica $STOP while it is solving"
+P=$(date +%s.%N)
+seq 1 "$REQUESTS" | xargs -P "$CONC" -I{} bash -c 'send out {} "$MESH" "$QUERY"' &
 XARGS=$!
 stopped_at=""
-for _ in $(seq 1 1200); do
+busy=""
+SLOW=()
+for _ in $(seq 1 2400); do
     n=$(find "$TMP/out" -name '*.status' | wc -l)
     if [ -z "$stopped_at" ] && [ "$n" -ge $((REQUESTS / 3)) ]; then
+        # Heavy requests so that the replica has work in hand when it is stopped.
+        for k in 1 2 3 4 5 6; do
+            send slow "$k" "$BIG" "scheme=clamped&grid=64x64" &
+            SLOW+=($!)
+        done
+        for _ in $(seq 1 50); do
+            busy=$(metric "${ADDRS[$STOP]}" anisoparam_workers_busy)
+            [ "${busy:-0}" -ge 1 ] && break
+            sleep 0.1
+        done
         kill -TERM "${PIDS[$STOP]}"
+        T_STOP=$(date +%s.%N)
         stopped_at=$n
     fi
     alive "$XARGS" || break
     sleep 0.05
 done
-wait_for "$XARGS" 120
-P1_SECS=$(awk -v a="$P1" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
+wait_for "$XARGS" 180
+for p in "${SLOW[@]}"; do wait_for "$p" 120; done
+LOAD_SECS=$(secs_since "$P")
 
-# The stopped replica drains and exits 0, in bounded time.
 rc=""
 if [ -n "$stopped_at" ]; then
     wait_for "${PIDS[$STOP]}" 40
     rc=$?
+    DRAIN_SECS=$(awk -v a="$T_STOP" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
 fi
-check $([ -n "$stopped_at" ]; echo $?) "SIGTERM sent to replica $STOP after $stopped_at answers"
-check $([ "$rc" = 0 ]; echo $?) "replica $STOP drained and exited 0 after SIGTERM (exit status ${rc:-still running})"
+check $([ -n "$stopped_at" ] && [ "${busy:-0}" -ge 1 ]; echo $?) \
+    "SIGTERM to replica $STOP after $stopped_at answers, with ${busy:-0} worker(s) busy"
+check $([ "$rc" = 0 ]; echo $?) "replica $STOP drained and exited 0 (status ${rc:-none}, within ${DRAIN_SECS:-?} s)"
 unset 'PIDS[$STOP]'
 
 got=$(find "$TMP/out" -name '*.status' | wc -l)
 n200=$(cat "$TMP"/out/*.status 2>/dev/null | awk '$1 == 200' | wc -l)
 others=$(cat "$TMP"/out/*.status 2>/dev/null | awk '$1 != 200 { print $1 }' | sort | uniq -c | tr -s ' \n' ' ')
+lat=$(cat "$TMP"/out/*.status | sort -k2 -n | awk '{ a[NR] = $2 } END { printf "median %.3f s, max %.3f s", a[int((NR + 1) / 2)], a[NR] }')
 check $([ "$got" -eq "$REQUESTS" ] && [ "$n200" -eq "$REQUESTS" ]; echo $?) \
-    "all $REQUESTS requests answered 200 ($n200 of $got${others:+; others:$others}) in ${P1_SECS} s"
+    "all $REQUESTS requests answered 200 ($n200 of $got${others:+; others:$others}) in $LOAD_SECS s ($lat)"
+s200=$(cat "$TMP"/slow/*.status 2>/dev/null | awk '$1 == 200' | wc -l)
+check $([ "$s200" -eq 6 ]; echo $?) "the 6 heavy requests sent around the SIGTERM answered 200 ($s200)"
 
 # Each body is a result document; all are the same up to timing_ms.
 bad=0
@@ -254,65 +327,24 @@ total=0
 counts=""
 every=0
 for i in $(seq 1 $NREP); do
-    c=$(grep -cE ' POST /v1/parameterize[^ ]* 200 |"path":"/v1/parameterize[^"]*","status":200' "$TMP/r$i.log")
-    c503=$(grep -cE ' POST /v1/parameterize[^ ]* 503 |"path":"/v1/parameterize[^"]*","status":503' "$TMP/r$i.log")
+    c=$(($(count_log "$TMP/r$i.log" 200) - ${base[$i]}))
+    c503=$(count_log "$TMP/r$i.log" 503)
     counts="$counts r$i=$c"
-    [ "$c503" -gt 0 ] && counts="$counts(+${c503}x503)"
     total=$((total + c))
     [ "$c" -gt 0 ] || every=1
 done
-drained=$(awk '/draining|drain/ { d = 1; next } d && / POST \/v1\/parameterize[^ ]* 200 / { n++ } END { print n + 0 }' "$TMP/r$STOP.log")
-check $every "every replica served some:$counts"
-check $([ "$total" -eq "$REQUESTS" ]; echo $?) \
-    "the replicas' 200s add up to the client's ($total = $REQUESTS); replica $STOP answered $drained after SIGTERM"
-ng=$(awk '$0 ~ /POST \/v1\/parameterize/ && $0 ~ / 200 / { sub(/.*upstream=/, ""); sub(/ .*/, ""); print }' \
+check $every "every replica served some in phase 2:$counts"
+check $([ "$total" -eq $((REQUESTS + 6)) ]; echo $?) \
+    "the replicas' 200s add up to the client's ($total = $REQUESTS + 6)"
+drain=$(sed -n 's/.*draining \([0-9]*\) request.*/\1/p' "$TMP/r$STOP.log" | head -n 1)
+after=$(awk '/draining/ { d = 1; next } d && /POST \/v1\/parameterize[^ ]* 200 |"status":200/ { n++ } END { print n + 0 }' \
+    "$TMP/r$STOP.log")
+check $([ "$after" -ge 1 ]; echo $?) \
+    "replica $STOP answered $after request(s) 200 after SIGTERM (it reported ${drain:-?} in hand)"
+ng=$(awk '/POST \/v1\/parameterize/ && / 200 / { sub(/.*upstream=/, ""); sub(/ upstream_status=.*/, ""); sub(/.*, /, ""); print }' \
     "$TMP/nginx/access.log" | sort | uniq -c | awk '{ printf " %s:%s", $2, $1 }')
-echo "# nginx access log, upstream of each 200:$ng"
-
-# ------------------------------- phase 2: every replica left is full -> 503 + Retry-After
-# A heavier patch (a bumpy 121x121 height field, 14641 vertices) sent
-# $OVERLOAD at once to the two replicas left (capacity 2 x (1 + $QUEUE)).
-awk 'BEGIN { n = 121
-    for (j = 0; j < n; j++) for (i = 0; i < n; i++) {
-        x = i / (n - 1); y = j / (n - 1)
-        printf "v %.6f %.6f %.6f\n", x, y, 0.05 * sin(9 * x) * cos(7 * y) }
-    for (j = 0; j < n - 1; j++) for (i = 0; i < n - 1; i++) {
-        a = j * n + i + 1; b = a + 1; c = a + n; d = c + 1
-        printf "f %d %d %d\nf %d %d %d\n", a, b, d, a, d, c } }' >"$TMP/big.obj"
-mkdir -p "$TMP/over"
-export BIG=$TMP/big.obj
-over() {
-    curl -s -o "$TMP/over/$1.body" -D "$TMP/over/$1.hdr" -w '%{http_code}\n' --max-time 120 \
-        -H 'Content-Type: model/obj' --data-binary @"$BIG" \
-        "$URL/v1/parameterize?scheme=clamped&grid=128x128" >"$TMP/over/$1.status" 2>/dev/null
-}
-export -f over
-P2=$(date +%s.%N)
-seq 1 "$OVERLOAD" | xargs -P "$OVERLOAD" -I{} bash -c 'over {}'
-P2_SECS=$(awk -v a="$P2" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
-o200=0; o503=0; oother=0; ra=0; fromd=0
-for i in $(seq 1 "$OVERLOAD"); do
-    s=$(cat "$TMP/over/$i.status" 2>/dev/null)
-    case $s in
-    200) o200=$((o200 + 1)) ;;
-    503)
-        o503=$((o503 + 1))
-        grep -qi '^retry-after: *[0-9]' "$TMP/over/$i.hdr" && ra=$((ra + 1))
-        grep -q 'upstream_unavailable' "$TMP/over/$i.body" || fromd=$((fromd + 1))
-        ;;
-    *) oother=$((oother + 1)) ;;
-    esac
-done
-check $([ "$o503" -gt 0 ] && [ "$oother" -eq 0 ] && [ "$ra" -eq "$o503" ]; echo $?) \
-    "overload: $OVERLOAD at once -> $o200 x 200, $o503 x 503 (all with Retry-After: $ra; $fromd passed through from a daemon), $oother other, in $P2_SECS s"
-live=1
-for _ in $(seq 1 100); do
-    [ "$(curl -s -o /dev/null -w '%{http_code}' --max-time 2 "$URL/livez")" = 200 ] && { live=0; break; }
-    sleep 0.1
-done
-s=$(curl -s -o /dev/null -w '%{http_code}' --max-time 60 -H 'Content-Type: model/obj' \
-    --data-binary @"$MESH" "$URL/v1/parameterize?$QUERY")
-check $([ $live -eq 0 ] && [ "$s" = 200 ]; echo $?) "after the overload the service is live and answers 200 again"
+retried=$(grep -c 'upstream=[^ ]*, ' "$TMP/nginx/access.log")
+echo "# nginx access log, 200s by upstream (both phases):$ng; $retried request(s) went to a second replica"
 
 # ---------------------------------------------------------------- clean stop
 for i in "${!PIDS[@]}"; do

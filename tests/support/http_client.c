@@ -162,6 +162,13 @@ int http_daemon_stop(struct http_daemon *d, int sig, double timeout)
     d->pid = 0;
     pthread_join(d->reader, NULL);
     close(d->err_fd);
+    if (rc != 0)
+        fprintf(stderr, "# daemon exit status %d; its stderr ends:\n%s\n", rc,
+                d->log_len > 3000 ? d->log + d->log_len - 3000 : d->log ? d->log : "");
+    free(d->log);
+    d->log = NULL;
+    d->log_len = d->log_cap = 0;
+    pthread_mutex_destroy(&d->mu);
     return rc;
 }
 

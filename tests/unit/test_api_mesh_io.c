@@ -89,6 +89,7 @@ static void test_obj_errors(void)
         {"OFF\n3 1 0\n0 0 0\n1 0 0\n", API_CODE_MALFORMED_OBJ, "line"},
         {"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", API_CODE_MALFORMED_OBJ, "line 6"},
         {"OFF\nthree 1 0\n", API_CODE_MALFORMED_OBJ, "line 2"},
+        {"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n99999999 0 1 2\n", API_CODE_MALFORMED_OBJ, "line 6"},
         {"OFF\n3 1 0\n0 0 0\n1 x 0\n0 1 0\n3 0 1 2\n", API_CODE_MALFORMED_OBJ, "line 4"},
         {"OFF\n900000000 1 0\n", API_CODE_MALFORMED_OBJ, "line 2"},
         {"{\"vertices\": [[0,0,0]], \"faces\": [[0,0", API_CODE_MALFORMED_JSON, ""},

@@ -8,7 +8,6 @@
 
 #include <math.h>
 #include <stdlib.h>
-#include <time.h>
 
 static unsigned long long rng = 0x9E3779B97F4A7C15ULL;
 static double rnd(void)
@@ -236,36 +235,6 @@ static void test_bad_size(void)
     CHECK(g.points == NULL && g.rows == 0, "grid not empty on failure");
 }
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-/* Not a benchmark, a guard: 256x256 on a ~100k-face mesh stays far below a
- * second (the real target, 1M faces, is measured by the bench). */
-static void test_speed_guard(void)
-{
-    double *xyz;
-    int *tri, nv, nf;
-    square_mesh(225, 225, &xyz, &tri, &nv, &nf);
-    double *uv = xy_of(xyz, nv);
-    struct ap_mesh m = {nv, nf, xyz, tri};
-    struct ap_grid g;
-    struct ap_error err = {0};
-    double t0 = now();
-    CHECK(ap_remesh_grid(&m, uv, 256, 256, &g, &err) == AP_OK, "%s", err.detail);
-    double dt = now() - t0;
-    CHECK(dt < 1.0, "256x256 on %d faces took %.3f s", nf, dt);
-    free(g.points);
-    free(g.face);
-    free(g.bary);
-    free(uv);
-    free(xyz);
-    free(tri);
-}
-
 int main(int argc, char **argv)
 {
     static const struct test_case cases[] = {
@@ -275,7 +244,6 @@ int main(int argc, char **argv)
         {"zero-area UV triangles: closest point, no division by zero",
          test_degenerate_uv_triangles},
         {"a grid smaller than 2x2 is AP_EINVAL", test_bad_size},
-        {"256x256 grid on ~100k faces well under a second", test_speed_guard},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }

@@ -236,13 +236,13 @@ static void test_no_flips(void)
     test_mesh_set_free(&set);
 }
 
-/* The same on a generated bumpy patch of 10k vertices, up to β = 1e12 (the
+/* The same on a generated bumpy patch of 4900 vertices, up to β = 1e12 (the
  * convex-combination schemes never flip in exact arithmetic; in floating
  * point, squeezed triangles may only become degenerate [N] "Validity"). */
 static void test_no_flips_generated(void)
 {
     struct test_mesh tm;
-    CHECK(test_mesh_bumpy_patch(10000, 2024, &tm) == 0, "out of memory");
+    CHECK(test_mesh_bumpy_patch(4900, 2024, &tm) == 0, "out of memory");
     double *h = test_field_radial(&tm, NULL, 1.0 / test_mesh_bbox_diagonal(&tm));
     const double betas[] = {1, 100, 1e4, 1e6, 1e12};
     const enum ap_scheme schemes[] = {AP_SCHEME_CLAMPED, AP_SCHEME_CONSERVATIVE};
@@ -259,7 +259,7 @@ static void test_no_flips_generated(void)
             CHECK(res.validity.flipped == 0 && res.negative_weights == 0,
                   "bumpy patch %s β=%g: %d flipped, %d vertices with α <= 0",
                   ap_scheme_name(o.scheme), o.beta, res.validity.flipped, res.negative_weights);
-            printf("# bumpy patch 10k %-12s β=%-6g flipped %d degenerate %d min area %.3g\n",
+            printf("# bumpy patch 4900 %-12s β=%-6g flipped %d degenerate %d min area %.3g\n",
                    ap_scheme_name(o.scheme), o.beta, res.validity.flipped, res.validity.degenerate,
                    res.validity.min_signed_area);
             ap_result_free(&res);

@@ -322,7 +322,7 @@ static void test_torus(void)
     struct ap_error err;
     make_torus(8, 6, &m);
     CHECK(build_inline(m.nv, m.xyz, m.nf, m.tri, &err) == AP_ECLOSED, "%s", err.detail);
-    CHECK(build_inline(m.nv, m.xyz, m.nf - 1, m.tri, &err) == AP_EBOUNDARIES, "%s", err.detail);
+    CHECK(build_inline(m.nv, m.xyz, m.nf - 1, m.tri, &err) == AP_EGENUS, "%s", err.detail);
     mesh_free(&m);
 }
 
