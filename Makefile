@@ -112,3 +112,6 @@ clean:
 	rm -rf $(BUILD)
 
 -include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)
+
+# server/openapi.c embeds server/openapi.json with .incbin, which -MMD cannot see.
+$(BUILD)/obj/server/openapi.o: server/openapi.json

@@ -36,8 +36,8 @@ RUN apt-get update \
         libumfpack5 libamd2 libsuitesparseconfig5 libopenblas0-pthread \
         busybox \
  && rm -rf /var/lib/apt/lists/* \
- && groupadd --system --gid 10001 anisoparam \
- && useradd --system --uid 10001 --gid 10001 --no-create-home --home-dir /nonexistent \
+ && groupadd --gid 10001 anisoparam \
+ && useradd --uid 10001 --gid 10001 --no-create-home --home-dir /nonexistent \
         --shell /usr/sbin/nologin anisoparam
 
 COPY --from=build /src/build/anisoparamd /src/build/anisoparam /usr/local/bin/

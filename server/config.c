@@ -17,8 +17,8 @@
 enum kind { K_BIND, K_INT, K_SIZE, K_LONG, K_GRID, K_SECONDS, K_LOGFMT };
 
 struct setting {
-    const char *flag;           /* without the leading "--" */
-    const char *env;            /* NULL: flag only */
+    const char *flag; /* without the leading "--" */
+    const char *env;  /* NULL: flag only */
     enum kind kind;
     const char *help;
 };
@@ -27,21 +27,27 @@ static const struct setting settings[] = {
     {"bind", "ANISOPARAM_BIND", K_BIND, "ADDR     address to listen on (default 127.0.0.1)"},
     {"port", "ANISOPARAM_PORT", K_INT, "N        TCP port, 0 = ephemeral (default 8080)"},
     {"workers", "ANISOPARAM_WORKERS", K_INT, "N     solver threads (default: number of CPUs)"},
-    {"queue", "ANISOPARAM_QUEUE", K_INT, "N       pending-job limit; a full queue answers 503 "
-                                          "(default 64)"},
-    {"max-body", "ANISOPARAM_MAX_BODY", K_SIZE, "BYTES largest request body, K/M/G suffixes "
-                                                "(default 256M)"},
+    {"queue", "ANISOPARAM_QUEUE", K_INT,
+     "N       pending-job limit; a full queue answers 503 "
+     "(default 64)"},
+    {"max-body", "ANISOPARAM_MAX_BODY", K_SIZE,
+     "BYTES largest request body, K/M/G suffixes "
+     "(default 256M)"},
     {"max-vertices", "ANISOPARAM_MAX_VERTICES", K_LONG, "N largest mesh (default 5000000)"},
     {"max-grid", "ANISOPARAM_MAX_GRID", K_GRID, "RxC  largest remeshed grid (default 4096x4096)"},
-    {"job-timeout", "ANISOPARAM_JOB_TIMEOUT", K_SECONDS, "S seconds before a job answers 504 "
-                                                         "(default 300)"},
-    {"grace", "ANISOPARAM_GRACE", K_SECONDS, "S       seconds to drain jobs on SIGTERM "
-                                             "(default 30)"},
+    {"job-timeout", "ANISOPARAM_JOB_TIMEOUT", K_SECONDS,
+     "S seconds before a job answers 504 "
+     "(default 300)"},
+    {"grace", "ANISOPARAM_GRACE", K_SECONDS,
+     "S       seconds to drain jobs on SIGTERM "
+     "(default 30)"},
     {"http-threads", "ANISOPARAM_HTTP_THREADS", K_INT, "N HTTP polling threads (default 2)"},
-    {"idle-timeout", "ANISOPARAM_IDLE_TIMEOUT", K_SECONDS, "S seconds an idle or stalled "
-                                                           "connection lives (default 60)"},
-    {"log-format", "ANISOPARAM_LOG_FORMAT", K_LOGFMT, "text|json  request log format "
-                                                      "(default text)"},
+    {"idle-timeout", "ANISOPARAM_IDLE_TIMEOUT", K_SECONDS,
+     "S seconds an idle or stalled "
+     "connection lives (default 60)"},
+    {"log-format", "ANISOPARAM_LOG_FORMAT", K_LOGFMT,
+     "text|json  request log format "
+     "(default text)"},
 };
 #define NSETTINGS (sizeof settings / sizeof settings[0])
 
@@ -74,10 +80,23 @@ bool srv_parse_size(const char *s, size_t *out)
         return false;
     unsigned shift = 0;
     switch (*end) {
-    case 'k': case 'K': shift = 10; end++; break;
-    case 'm': case 'M': shift = 20; end++; break;
-    case 'g': case 'G': shift = 30; end++; break;
-    default: break;
+    case 'k':
+    case 'K':
+        shift = 10;
+        end++;
+        break;
+    case 'm':
+    case 'M':
+        shift = 20;
+        end++;
+        break;
+    case 'g':
+    case 'G':
+        shift = 30;
+        end++;
+        break;
+    default:
+        break;
     }
     if (*end == 'B' || *end == 'b')
         end++;

@@ -12,17 +12,17 @@
 enum srv_log_format { SRV_LOG_TEXT = 0, SRV_LOG_JSON };
 
 struct srv_config {
-    char bind[64];              /* IPv4 or IPv6 literal */
-    int port;                   /* 0 = ephemeral */
-    int workers;                /* solver threads */
-    int queue;                  /* pending-job limit */
-    int http_threads;           /* libmicrohttpd polling threads */
-    size_t max_body;            /* bytes */
-    long max_vertices;          /* 0 = unlimited */
+    char bind[64];     /* IPv4 or IPv6 literal */
+    int port;          /* 0 = ephemeral */
+    int workers;       /* solver threads */
+    int queue;         /* pending-job limit */
+    int http_threads;  /* libmicrohttpd polling threads */
+    size_t max_body;   /* bytes */
+    long max_vertices; /* 0 = unlimited */
     int max_grid_rows, max_grid_cols;
-    double job_timeout;         /* seconds from arrival to answer */
-    double grace;               /* seconds to drain on SIGTERM */
-    double idle_timeout;        /* seconds an idle or stalled connection lives */
+    double job_timeout;  /* seconds from arrival to answer */
+    double grace;        /* seconds to drain on SIGTERM */
+    double idle_timeout; /* seconds an idle or stalled connection lives */
     enum srv_log_format log_format;
 };
 

@@ -56,7 +56,7 @@ enum phase { PH_HEADERS = 0, PH_GET, PH_BODY, PH_SUSPENDED, PH_DONE };
 
 struct request {
     struct srv_server *srv;
-    int route;                  /* srv_route_id or SRV_ROUTE_OTHER */
+    int route; /* srv_route_id or SRV_ROUTE_OTHER */
     enum phase phase;
     double t0;
     char method[16];
@@ -71,6 +71,7 @@ struct request {
     struct srv_part *query;
     enum srv_output output;
     struct srv_job *job;
+    bool counted_solve; /* counted in srv_server.solves_in_flight */
     /* for the log line and metrics */
     int status;
     size_t bytes;
@@ -89,7 +90,7 @@ static enum MHD_Result send_buffer(struct request *rq, struct MHD_Connection *co
         resp = MHD_create_response_from_buffer(body->len, body->data, MHD_RESPMEM_MUST_FREE);
         if (resp) {
             rq->bytes = body->len;
-            api_buf_init(body);         /* the response owns the bytes now */
+            api_buf_init(body); /* the response owns the bytes now */
         }
     } else {
         if (body)
@@ -110,6 +111,9 @@ static enum MHD_Result send_buffer(struct request *rq, struct MHD_Connection *co
     }
     if (close)
         MHD_add_response_header(resp, MHD_HTTP_HEADER_CONNECTION, "close");
+    /* Counted before it is queued, so a client that has its answer sees it
+     * in /metrics. */
+    srv_metrics_request(rq->srv->metrics, rq->route, status);
     enum MHD_Result r = MHD_queue_response(conn, (unsigned)status, resp);
     MHD_destroy_response(resp);
     rq->status = status;
@@ -203,6 +207,7 @@ static enum MHD_Result get_route(struct request *rq, struct MHD_Connection *conn
             .workers_busy = srv_pool_busy(s->pool),
             .workers = srv_pool_workers(s->pool),
             .requests_in_flight = atomic_load(&s->in_flight),
+            .parameterize_in_flight = atomic_load(&s->solves_in_flight),
             .draining = atomic_load(&s->draining) ? 1 : 0,
         };
         srv_metrics_render(s->metrics, &g, &b);
@@ -219,8 +224,9 @@ static enum MHD_Result get_route(struct request *rq, struct MHD_Connection *conn
                 api_buf_puts(&b, ",");
             json_string(&b, ap_scheme_name((enum ap_scheme)i));
         }
-        api_buf_printf(&b, "],\"workers\":%d,\"queue\":%d,\"max_body\":%zu,"
-                           "\"max_vertices\":%ld,\"max_grid\":[%d,%d]}\n",
+        api_buf_printf(&b,
+                       "],\"workers\":%d,\"queue\":%d,\"max_body\":%zu,"
+                       "\"max_vertices\":%ld,\"max_grid\":[%d,%d]}\n",
                        srv_pool_workers(s->pool), srv_pool_capacity(s->pool), s->cfg.max_body,
                        s->cfg.max_vertices, s->cfg.max_grid_rows, s->cfg.max_grid_cols);
         return send_json_text(rq, conn, 200, srv_ctype_json, &b, 0);
@@ -230,6 +236,7 @@ static enum MHD_Result get_route(struct request *rq, struct MHD_Connection *conn
         if (!resp)
             return MHD_NO;
         MHD_add_response_header(resp, MHD_HTTP_HEADER_CONTENT_TYPE, srv_ctype_json);
+        srv_metrics_request(s->metrics, rq->route, 200);
         enum MHD_Result r = MHD_queue_response(conn, 200, resp);
         MHD_destroy_response(resp);
         rq->status = 200;
@@ -381,8 +388,8 @@ static enum MHD_Result begin_parameterize(struct request *rq, struct MHD_Connect
                                 "Content-Length '%s' is not a number", cl);
         if (length > s->cfg.max_body)
             return send_problem(rq, conn, API_CODE_BODY_TOO_LARGE, NULL,
-                                "the body has %llu bytes; the limit (--max-body) is %zu",
-                                length, s->cfg.max_body);
+                                "the body has %llu bytes; the limit (--max-body) is %zu", length,
+                                s->cfg.max_body);
     } else if (!chunked) {
         return send_problem(rq, conn, API_CODE_LENGTH_REQUIRED, NULL,
                             "a POST body needs Content-Length or chunked Transfer-Encoding");
@@ -403,14 +410,13 @@ static enum MHD_Result begin_parameterize(struct request *rq, struct MHD_Connect
     if (rq->kind == SRV_BODY_MULTIPART) {
         rq->is_multipart = true;
         if (!srv_multipart_begin(&rq->mp, conn))
-            return send_problem(rq, conn, API_CODE_MALFORMED_MULTIPART, NULL, "%s",
-                                rq->mp.error);
+            return send_problem(rq, conn, API_CODE_MALFORMED_MULTIPART, NULL, "%s", rq->mp.error);
     } else if (length > 0) {
         /* One buffer of the announced size: no reallocation, no copy. */
         rq->body = malloc((size_t)length + 1);
         if (!rq->body)
-            return send_problem(rq, conn, API_CODE_INTERNAL, NULL,
-                                "no memory for a %llu-byte body", length);
+            return send_problem(rq, conn, API_CODE_INTERNAL, NULL, "no memory for a %llu-byte body",
+                                length);
         rq->cap = (size_t)length + 1;
         rq->body[0] = '\0';
     }
@@ -446,7 +452,7 @@ static void body_piece(struct request *rq, const char *data, size_t size)
             cap = max + 1;
         char *p = realloc(rq->body, cap);
         if (!p) {
-            rq->too_large = true;   /* reported as 413: we cannot hold it */
+            rq->too_large = true; /* reported as 413: we cannot hold it */
             return;
         }
         rq->body = p;
@@ -474,7 +480,7 @@ static enum MHD_Result end_of_body(struct request *rq, struct MHD_Connection *co
         return send_problem(rq, conn, API_CODE_INTERNAL, NULL, "no memory for a job");
     snprintf(j->instance, sizeof j->instance, "%s", rq->path);
     j->in.kind = rq->kind;
-    j->in.body = rq->body;              /* moved: the job owns the body now */
+    j->in.body = rq->body; /* moved: the job owns the body now */
     j->in.body_len = rq->len;
     rq->body = NULL;
     j->in.parts = rq->is_multipart ? srv_multipart_take(&rq->mp) : NULL;
@@ -507,7 +513,7 @@ static enum MHD_Result answer_job(struct request *rq, struct MHD_Connection *con
     struct srv_job *j = rq->job;
     rq->vertices = j->out.vertices;
     if (j->client_gone)
-        return MHD_NO;          /* nobody to answer: close */
+        return MHD_NO; /* nobody to answer: close */
     return send_buffer(rq, conn, j->out.status, j->out.content_type, &j->out.body, NULL,
                        j->out.status == 503 ? 1 : 0, j->out.status == 503);
 }
@@ -528,8 +534,7 @@ static enum MHD_Result first_call(struct request *rq, struct MHD_Connection *con
 {
     int id = find_route(rq->path);
     if (id < 0)
-        return send_problem(rq, conn, API_CODE_NOT_FOUND, NULL, "no route %s %s", method,
-                            rq->path);
+        return send_problem(rq, conn, API_CODE_NOT_FOUND, NULL, "no route %s %s", method, rq->path);
     rq->route = id;
     bool is_get = !strcmp(routes[id].method, "GET");
     if (is_get) {
@@ -542,6 +547,8 @@ static enum MHD_Result first_call(struct request *rq, struct MHD_Connection *con
     if (strcmp(method, routes[id].method) != 0)
         return send_problem(rq, conn, API_CODE_METHOD_NOT_ALLOWED, routes[id].method,
                             "%s supports %s, not %s", rq->path, routes[id].method, method);
+    rq->counted_solve = true;
+    atomic_fetch_add(&rq->srv->solves_in_flight, 1);
     return begin_parameterize(rq, conn);
 }
 
@@ -570,7 +577,7 @@ static enum MHD_Result access_handler(void *cls, struct MHD_Connection *conn, co
     switch (rq->phase) {
     case PH_GET:
         if (*upload_data_size) {
-            *upload_data_size = 0;      /* a body on a GET is ignored */
+            *upload_data_size = 0; /* a body on a GET is ignored */
             return MHD_YES;
         }
         return get_route(rq, conn);
@@ -604,13 +611,16 @@ static void request_completed(void *cls, struct MHD_Connection *conn, void **con
         status = 499;
     if (rq->job && rq->vertices < 0 && rq->job->answered)
         rq->vertices = rq->job->out.vertices;
-    srv_metrics_request(s->metrics, rq->route, status);
+    if (rq->status == 0)
+        srv_metrics_request(s->metrics, rq->route, status); /* 499 */
     srv_log_request(rq->method, rq->path, status, rq->bytes, (srv_now() - rq->t0) * 1000,
                     rq->vertices);
     srv_job_release(rq->job);
     free(rq->body);
     srv_multipart_free(&rq->mp);
     srv_parts_free(rq->query);
+    if (rq->counted_solve)
+        atomic_fetch_sub(&s->solves_in_flight, 1);
     free(rq);
     atomic_fetch_sub(&s->in_flight, 1);
 }
@@ -625,10 +635,11 @@ bool srv_http_start(struct srv_server *s, char *url, size_t urllen, char *err, s
     /* A small pool of internal polling threads (--http-threads) with
      * poll(), not epoll: libmicrohttpd 0.9.75's edge-triggered epoll mode
      * misses a client's FIN that arrives with the last bytes of a truncated
-     * body, leaving the request open until the idle timeout (measured: 782
-     * of 800 truncated requests stuck; 0 of 1000 with poll). With a few
-     * dozen connections per thread poll costs the same. TURBO: read and
-     * write before asking whether the socket is ready. */
+     * body, leaving the request open until the idle timeout (measured
+     * here with epoll: 782 of 800 truncated requests stuck; with poll:
+     * none of 1000). With a few dozen connections per thread poll costs
+     * the same. TURBO: read and write before asking whether the socket is
+     * ready. */
     unsigned flags = MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_POLL | MHD_ALLOW_SUSPEND_RESUME |
                      MHD_USE_ITC | MHD_USE_TURBO | MHD_USE_ERROR_LOG;
     bool v6 = false;
@@ -651,11 +662,10 @@ bool srv_http_start(struct srv_server *s, char *url, size_t urllen, char *err, s
     s->listen_fd = -1;
     s->mhd = MHD_start_daemon(
         flags, (uint16_t)s->cfg.port, NULL, NULL, access_handler, s, MHD_OPTION_SOCK_ADDR, sa,
-        MHD_OPTION_THREAD_POOL_SIZE, (unsigned)s->cfg.http_threads,
-        MHD_OPTION_NOTIFY_COMPLETED, request_completed, s,
-        MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)ceil(s->cfg.idle_timeout),
-        MHD_OPTION_CONNECTION_MEMORY_LIMIT, (size_t)256 * 1024,
-        MHD_OPTION_LISTEN_BACKLOG_SIZE, (unsigned)1024, MHD_OPTION_END);
+        MHD_OPTION_THREAD_POOL_SIZE, (unsigned)s->cfg.http_threads, MHD_OPTION_NOTIFY_COMPLETED,
+        request_completed, s, MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)ceil(s->cfg.idle_timeout),
+        MHD_OPTION_CONNECTION_MEMORY_LIMIT, (size_t)256 * 1024, MHD_OPTION_LISTEN_BACKLOG_SIZE,
+        (unsigned)1024, MHD_OPTION_END);
     if (!s->mhd) {
         snprintf(err, errlen, "cannot listen on %s port %d: %s", s->cfg.bind, s->cfg.port,
                  strerror(errno));

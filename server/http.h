@@ -20,10 +20,11 @@ struct srv_server {
     struct srv_metrics *metrics;
     struct srv_jobs *jobs;
     struct MHD_Daemon *mhd;
-    int listen_fd;              /* returned by quiesce; closed after stop */
-    atomic_int in_flight;       /* requests received and not yet completed */
+    int listen_fd;               /* returned by quiesce; closed after stop */
+    atomic_int in_flight;        /* requests received and not yet completed */
+    atomic_int solves_in_flight; /* of which POST /v1/parameterize */
     atomic_bool draining;
-    const char *openapi;        /* the embedded OpenAPI document */
+    const char *openapi; /* the embedded OpenAPI document */
     size_t openapi_len;
 };
 

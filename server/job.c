@@ -1,19 +1,23 @@
 /*
  * job.c -- see job.h. One mutex (srv_jobs.mu) guards every job's refs,
  * answered flag and the watch list; the pipeline itself runs unlocked.
- * Lock order: srv_jobs.mu, then the pool's mutex, then libmicrohttpd's.
- * MHD_resume_connection is called after dropping srv_jobs.mu: libmicrohttpd
- * documents it as safe from any thread ("safe to resume a suspended
- * connection at any time"); it wakes the connection's polling thread
- * through its inter-thread channel (MHD_ALLOW_SUSPEND_RESUME implies
- * MHD_USE_ITC).
+ * Lock order: srv_jobs.mu, then the pool's mutex. No libmicrohttpd call
+ * is made under srv_jobs.mu (libmicrohttpd may call request_completed, which
+ * takes it, while holding its own locks). MHD_resume_connection is called
+ * from the worker or watcher thread: libmicrohttpd documents it as safe
+ * ("safe to resume a suspended connection at any time"); it wakes the
+ * connection's polling thread through its inter-thread channel
+ * (MHD_ALLOW_SUSPEND_RESUME implies MHD_USE_ITC). A resume must follow the
+ * suspend, so whoever answers a job before the HTTP thread has suspended
+ * the connection only sets resume_pending, and the HTTP thread resumes
+ * right after suspending.
  *
  * The watcher exists because a suspended connection is not polled by
  * libmicrohttpd ("MHD will not detect disconnects by the client"), so it
  * polls the suspended sockets itself for POLLRDHUP/POLLHUP every 50 ms and
  * checks the deadlines.
  */
-#define _GNU_SOURCE             /* POLLRDHUP */
+#define _GNU_SOURCE /* POLLRDHUP */
 #include "server/job.h"
 
 #include <poll.h>
@@ -77,6 +81,20 @@ static void unref(struct srv_job *j)
         job_free(j);
 }
 
+/* Resumes j's connection now, or leaves it to the HTTP thread if that has
+ * not suspended it yet. Called once, by whoever claimed j. */
+static void resume(struct srv_job *j)
+{
+    struct srv_jobs *js = j->owner;
+    pthread_mutex_lock(&js->mu);
+    bool now = j->suspended;
+    if (!now)
+        j->resume_pending = true;
+    pthread_mutex_unlock(&js->mu);
+    if (now)
+        MHD_resume_connection(j->conn);
+}
+
 /* Claims the right to answer j; true for exactly one caller. */
 static bool claim(struct srv_job *j)
 {
@@ -103,12 +121,12 @@ static void job_run(struct srv_task *t)
         srv_metrics_solve(js->metrics, out.solve_seconds, out.vertices);
     if (claim(j)) {
         j->out = out;
-        MHD_resume_connection(j->conn);
+        resume(j);
     } else {
         api_buf_free(&out.body);
         srv_metrics_event(js->metrics, SRV_EV_JOB_DISCARDED);
     }
-    unref(j);                   /* the pool's reference */
+    unref(j); /* the pool's reference */
 }
 
 struct srv_job *srv_job_new(struct srv_jobs *js)
@@ -145,9 +163,16 @@ bool srv_job_start(struct srv_job *j, struct MHD_Connection *conn, int fd, doubl
     js->watch_head = j;
     j->watched = true;
     js->nwatched++;
-    /* Still under js->mu: no one can claim j (and resume) before this. */
-    MHD_suspend_connection(conn);
     pthread_mutex_unlock(&js->mu);
+    /* j may be answered from here on; the connection stays valid (and the
+     * connection's reference keeps j) until it is resumed. */
+    MHD_suspend_connection(conn);
+    pthread_mutex_lock(&js->mu);
+    j->suspended = true;
+    bool pending = j->resume_pending;
+    pthread_mutex_unlock(&js->mu);
+    if (pending)
+        MHD_resume_connection(conn);
     return true;
 }
 
@@ -165,7 +190,7 @@ static void abandon(struct srv_job *j, enum reason why)
         return;
     bool never_ran = srv_pool_cancel(js->pool, &j->task);
     if (never_ran)
-        unref(j);               /* the pool's reference: the job will not run */
+        unref(j); /* the pool's reference: the job will not run */
     if (why == END_CLIENT_GONE && never_ran)
         srv_metrics_event(js->metrics, SRV_EV_JOB_DROPPED);
     if (why == END_TIMEOUT)
@@ -186,7 +211,7 @@ static void abandon(struct srv_job *j, enum reason why)
         srv_problem(&j->out, &err, j->instance);
         break;
     }
-    MHD_resume_connection(j->conn);
+    resume(j);
 }
 
 static void *watch_main(void *arg)
@@ -265,7 +290,7 @@ void srv_jobs_abandon_all(struct srv_jobs *js)
         pthread_mutex_unlock(&js->mu);
         if (!j)
             return;
-        abandon(j, END_SHUTDOWN);   /* unwatches j */
+        abandon(j, END_SHUTDOWN); /* unwatches j */
         unref(j);
     }
 }

@@ -24,17 +24,18 @@
 struct srv_jobs;
 
 struct srv_job {
-    struct srv_task task;       /* pool link; first member */
-    struct srv_job *wprev, *wnext;  /* the watcher's list of unanswered jobs */
+    struct srv_task task;          /* pool link; first member */
+    struct srv_job *wprev, *wnext; /* the watcher's list of unanswered jobs */
     struct srv_jobs *owner;
     int refs;
     bool watched, answered, client_gone;
+    bool suspended, resume_pending; /* see resume() in job.c */
     struct MHD_Connection *conn;
-    int fd;                     /* the connection's socket, polled for hang-up */
-    double deadline;            /* CLOCK_MONOTONIC seconds */
-    char instance[256];         /* the request path, for problem documents */
-    struct srv_pipeline_in in;  /* read by the worker only */
-    struct srv_pipeline_out out;    /* written by whoever answers */
+    int fd;                      /* the connection's socket, polled for hang-up */
+    double deadline;             /* CLOCK_MONOTONIC seconds */
+    char instance[256];          /* the request path, for problem documents */
+    struct srv_pipeline_in in;   /* read by the worker only */
+    struct srv_pipeline_out out; /* written by whoever answers */
 };
 
 /* The registry: the pool jobs run on, metrics, and the watcher thread. */
@@ -44,9 +45,9 @@ void srv_jobs_free(struct srv_jobs *js);
 
 /* A new job with in/out empty, or NULL. The caller fills j->in. */
 struct srv_job *srv_job_new(struct srv_jobs *js);
-/* Queues j and suspends conn, atomically with respect to the answer (so a
- * fast worker never resumes a connection not yet suspended). False when the
- * queue is full: nothing was queued or suspended, j is the caller's. */
+/* Queues j and suspends conn; a fast worker never resumes a connection
+ * not yet suspended. Call from the access handler. False when the queue is
+ * full: nothing was queued or suspended, j is the caller's. */
 bool srv_job_start(struct srv_job *j, struct MHD_Connection *conn, int fd, double deadline);
 /* The connection's reference: call once the response is queued or the
  * request ended. Frees j with the last reference. */
@@ -54,6 +55,6 @@ void srv_job_release(struct srv_job *j);
 /* Answers every unanswered job with 503 shutting_down (grace period over). */
 void srv_jobs_abandon_all(struct srv_jobs *js);
 
-double srv_now(void);           /* CLOCK_MONOTONIC seconds */
+double srv_now(void); /* CLOCK_MONOTONIC seconds */
 
 #endif

@@ -106,9 +106,10 @@ int main(int argc, char **argv)
         return 1;
     }
 
-    srv_blas_single_thread();
+    bool blas1 = srv_blas_single_thread();
     s.openapi = srv_openapi_json(&s.openapi_len);
     atomic_init(&s.in_flight, 0);
+    atomic_init(&s.solves_in_flight, 0);
     atomic_init(&s.draining, false);
     s.metrics = srv_metrics_create();
     s.pool = s.metrics ? srv_pool_create(s.cfg.workers, s.cfg.queue) : NULL;
@@ -121,12 +122,16 @@ int main(int argc, char **argv)
         fprintf(stderr, "anisoparamd: %s\n", err);
         return 1;
     }
+    char msg[160];
+    snprintf(msg, sizeof msg, "%d workers, queue %d, %d HTTP threads, max body %zu bytes; %s",
+             s.cfg.workers, s.cfg.queue, s.cfg.http_threads, s.cfg.max_body,
+             blas1 ? "OpenBLAS set to one thread per solve" : "no OpenBLAS found");
+    srv_log_event(msg);
     /* The one line scripts and tests wait for; plain in both log formats. */
     fprintf(stderr, "listening on %s\n", url);
 
     wait_for_signal();
     int sig = last_signal;
-    char msg[128];
     snprintf(msg, sizeof msg, "%s: draining %d requests (grace %.0f s)",
              sig == SIGINT ? "SIGINT" : "SIGTERM", atomic_load(&s.in_flight), s.cfg.grace);
     srv_log_event(msg);

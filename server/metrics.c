@@ -10,16 +10,16 @@
 
 #define STATUS_MIN 100
 #define STATUS_MAX 599
-#define NSTATUS (STATUS_MAX - STATUS_MIN + 1)
+#define NSTATUS    (STATUS_MAX - STATUS_MIN + 1)
 
 static const double solve_buckets[] = {0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25,
-                                       0.5,   1,      2.5,   5,    10,    30,   60,   300};
+                                       0.5,   1,      2.5,   5,    10,    30,   60,  300};
 #define NSOLVE (sizeof solve_buckets / sizeof solve_buckets[0])
 static const double mesh_buckets[] = {100, 1000, 10000, 100000, 1000000, 5000000};
 #define NMESH (sizeof mesh_buckets / sizeof mesh_buckets[0])
 
 struct histogram {
-    unsigned long count[17];    /* per bucket (not cumulative), last = +Inf */
+    unsigned long count[17]; /* per bucket (not cumulative), last = +Inf */
     unsigned long n;
     double sum;
 };
@@ -158,12 +158,15 @@ void srv_metrics_render(struct srv_metrics *m, const struct srv_gauges *g, struc
     gauge(out, "anisoparam_workers", "Solver threads (--workers).", g->workers);
     gauge(out, "anisoparam_requests_in_flight", "Requests received and not yet answered.",
           g->requests_in_flight);
+    gauge(out, "anisoparam_parameterize_in_flight",
+          "POST /v1/parameterize requests received and not yet completed.",
+          g->parameterize_in_flight);
     gauge(out, "anisoparam_draining", "1 while shutting down.", g->draining);
     pthread_mutex_lock(&m->mu);
     struct histogram solve = m->solve, mesh = m->mesh;
     pthread_mutex_unlock(&m->mu);
-    render_histogram(out, "anisoparam_solve_seconds", "Wall time of one parameterization.",
-                     &solve, solve_buckets, NSOLVE);
+    render_histogram(out, "anisoparam_solve_seconds", "Wall time of one parameterization.", &solve,
+                     solve_buckets, NSOLVE);
     render_histogram(out, "anisoparam_mesh_vertices", "Vertices of each solved mesh.", &mesh,
                      mesh_buckets, NMESH);
 }

@@ -10,10 +10,10 @@
 #include "server/routes.h"
 
 enum srv_event {
-    SRV_EV_QUEUE_REJECTED = 0,  /* 503: queue full */
-    SRV_EV_JOB_DROPPED,         /* client gone before its job started */
-    SRV_EV_JOB_TIMED_OUT,       /* 504 */
-    SRV_EV_JOB_DISCARDED,       /* finished after its answer was already sent */
+    SRV_EV_QUEUE_REJECTED = 0, /* 503: queue full */
+    SRV_EV_JOB_DROPPED,        /* client gone before its job started */
+    SRV_EV_JOB_TIMED_OUT,      /* 504 */
+    SRV_EV_JOB_DISCARDED,      /* finished after its answer was already sent */
     SRV_EV_COUNT
 };
 
@@ -33,6 +33,7 @@ double srv_metrics_mean_solve(struct srv_metrics *m);
 struct srv_gauges {
     int queue_depth, queue_capacity, workers_busy, workers;
     int requests_in_flight;
+    int parameterize_in_flight;
     int draining;
 };
 void srv_metrics_render(struct srv_metrics *m, const struct srv_gauges *g, struct api_buf *out);

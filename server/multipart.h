@@ -15,10 +15,10 @@
 
 struct srv_multipart {
     struct MHD_PostProcessor *pp;
-    struct srv_part *parts;     /* decoded so far, in arrival order */
-    struct srv_part *current;   /* the part being filled */
+    struct srv_part *parts;   /* decoded so far, in arrival order */
+    struct srv_part *current; /* the part being filled */
     bool failed;
-    char error[200];            /* what went wrong, when failed */
+    char error[200]; /* what went wrong, when failed */
 };
 
 /* False (with mp->error) when the Content-Type has no usable boundary. */
@@ -29,6 +29,6 @@ bool srv_multipart_feed(struct srv_multipart *mp, const char *data, size_t size)
  * in mp->parts (take them with srv_multipart_take). */
 bool srv_multipart_end(struct srv_multipart *mp);
 struct srv_part *srv_multipart_take(struct srv_multipart *mp);
-void srv_multipart_free(struct srv_multipart *mp);      /* idempotent */
+void srv_multipart_free(struct srv_multipart *mp); /* idempotent */
 
 #endif

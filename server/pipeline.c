@@ -93,8 +93,7 @@ static bool read_mesh(struct api_request *r, const char *text, size_t len, bool 
 
 /* The parts of a multipart body: "mesh" (OBJ, OFF or JSON by content),
  * "directions", "params" (a JSON document of parameters) and fields. */
-static bool read_multipart(struct api_request *r, struct srv_pipeline_in *in,
-                           struct api_error *err)
+static bool read_multipart(struct api_request *r, struct srv_pipeline_in *in, struct api_error *err)
 {
     struct srv_part *mesh = NULL, *dirs = NULL, *params = NULL;
     for (struct srv_part *p = in->parts; p; p = p->next) {
@@ -115,7 +114,7 @@ static bool read_multipart(struct api_request *r, struct srv_pipeline_in *in,
         } else if (!read_mesh(r, mesh->data, mesh->len, false, err)) {
             return false;
         }
-        free(mesh->data);       /* the mesh is parsed: give the memory back now */
+        free(mesh->data); /* the mesh is parsed: give the memory back now */
         mesh->data = NULL;
         mesh->len = 0;
     }
@@ -123,7 +122,7 @@ static bool read_multipart(struct api_request *r, struct srv_pipeline_in *in,
         free(r->directions);
         r->directions = NULL;
         free(r->directions_text);
-        r->directions_text = dirs->data;        /* moved, parsed in finish() */
+        r->directions_text = dirs->data; /* moved, parsed in finish() */
         r->directions_len = dirs->len;
         dirs->data = NULL;
         dirs->len = 0;
@@ -161,7 +160,7 @@ static bool parse(struct api_request *r, struct srv_pipeline_in *in, struct api_
         ok = api_fail(err, API_CODE_INTERNAL, "unknown body kind %d", (int)in->kind);
         break;
     }
-    free(in->body);             /* the largest buffer of the request: parsed, so freed */
+    free(in->body); /* the largest buffer of the request: parsed, so freed */
     in->body = NULL;
     return ok && set_params(r, in->query, err);
 }
@@ -228,7 +227,7 @@ void srv_pipeline_run(struct srv_pipeline_in *in, struct srv_pipeline_out *out)
     return;
 
 fail_request:
-    ap_result_free(&res);       /* zeroed or owned: safe either way */
+    ap_result_free(&res); /* zeroed or owned: safe either way */
     api_request_free(&r);
     srv_pipeline_in_free(in);
     srv_problem(out, &err, in->instance);

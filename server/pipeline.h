@@ -23,41 +23,41 @@ struct srv_part {
     size_t len, cap;
 };
 
-void srv_parts_free(struct srv_part *list);     /* the whole list; NULL-safe */
+void srv_parts_free(struct srv_part *list); /* the whole list; NULL-safe */
 /* Appends a copy of (name, value) at the end of *list; false on no memory. */
 bool srv_parts_add(struct srv_part **list, const char *name, const char *value, size_t len);
 
 enum srv_body_kind {
-    SRV_BODY_JSON = 0,          /* application/json request document */
-    SRV_BODY_OBJ,               /* model/obj */
-    SRV_BODY_MESH,              /* text/plain, octet-stream: OBJ or OFF by content */
-    SRV_BODY_SNIFF,             /* no Content-Type: JSON request or mesh, by content */
-    SRV_BODY_MULTIPART          /* parts: mesh, directions, params, fields */
+    SRV_BODY_JSON = 0, /* application/json request document */
+    SRV_BODY_OBJ,      /* model/obj */
+    SRV_BODY_MESH,     /* text/plain, octet-stream: OBJ or OFF by content */
+    SRV_BODY_SNIFF,    /* no Content-Type: JSON request or mesh, by content */
+    SRV_BODY_MULTIPART /* parts: mesh, directions, params, fields */
 };
 
 enum srv_output {
-    SRV_OUT_JSON = 0,           /* the result document */
-    SRV_OUT_OBJ,                /* the input mesh with vt lines */
-    SRV_OUT_GRID                /* the remeshed grid as an OBJ quad mesh */
+    SRV_OUT_JSON = 0, /* the result document */
+    SRV_OUT_OBJ,      /* the input mesh with vt lines */
+    SRV_OUT_GRID      /* the remeshed grid as an OBJ quad mesh */
 };
 
 struct srv_pipeline_in {
     enum srv_body_kind kind;
-    char *body;                 /* owned; freed as soon as it is parsed */
+    char *body; /* owned; freed as soon as it is parsed */
     size_t body_len;
-    struct srv_part *parts;     /* owned multipart parts */
-    struct srv_part *query;     /* owned query parameters (output= excluded) */
+    struct srv_part *parts; /* owned multipart parts */
+    struct srv_part *query; /* owned query parameters (output= excluded) */
     enum srv_output output;
     struct api_limits limits;
-    const char *instance;       /* request path, for problem documents */
+    const char *instance; /* request path, for problem documents */
 };
 
 struct srv_pipeline_out {
     int status;
-    const char *content_type;   /* static string */
-    struct api_buf body;        /* owned */
-    long vertices;              /* -1 before a mesh was read */
-    double solve_seconds;       /* wall time of ap_parameterize, 0 if not run */
+    const char *content_type; /* static string */
+    struct api_buf body;      /* owned */
+    long vertices;            /* -1 before a mesh was read */
+    double solve_seconds;     /* wall time of ap_parameterize, 0 if not run */
     bool solved;
 };
 

@@ -19,8 +19,8 @@ enum srv_route_id {
 #define SRV_ROUTE_ENUM_(id, method, path) id,
     SRV_ROUTES(SRV_ROUTE_ENUM_)
 #undef SRV_ROUTE_ENUM_
-    SRV_ROUTE_COUNT,
-    SRV_ROUTE_OTHER = SRV_ROUTE_COUNT   /* metrics label for unknown paths */
+        SRV_ROUTE_COUNT,
+    SRV_ROUTE_OTHER = SRV_ROUTE_COUNT /* metrics label for unknown paths */
 };
 
 #endif

@@ -11,8 +11,8 @@
 
 struct srv_pool {
     pthread_mutex_t mu;
-    pthread_cond_t work;        /* a task was queued, or stop */
-    pthread_cond_t idle;        /* a worker exited */
+    pthread_cond_t work; /* a task was queued, or stop */
+    pthread_cond_t idle; /* a worker exited */
     struct srv_task *head, *tail;
     int depth, capacity, busy, nworkers, alive;
     bool stop;
@@ -27,7 +27,7 @@ static void *worker_main(void *arg)
         while (!p->head && !p->stop)
             pthread_cond_wait(&p->work, &p->mu);
         if (!p->head)
-            break;              /* stop, and nothing left to do */
+            break; /* stop, and nothing left to do */
         struct srv_task *t = p->head;
         p->head = t->next;
         if (p->head)
@@ -39,7 +39,7 @@ static void *worker_main(void *arg)
         p->depth--;
         p->busy++;
         pthread_mutex_unlock(&p->mu);
-        t->run(t);              /* t may be freed by now */
+        t->run(t); /* t may be freed by now */
         pthread_mutex_lock(&p->mu);
         p->busy--;
     }

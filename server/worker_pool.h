@@ -12,9 +12,9 @@
 #include <stdbool.h>
 
 struct srv_task {
-    struct srv_task *prev, *next;   /* queue links, owned by the pool */
+    struct srv_task *prev, *next; /* queue links, owned by the pool */
     bool queued;
-    void (*run)(struct srv_task *t);    /* called on a worker thread */
+    void (*run)(struct srv_task *t); /* called on a worker thread */
 };
 
 struct srv_pool;

@@ -133,11 +133,12 @@ col() { awk -v c="$1" '{ print $c }' "$2" | median; }
 
 echo "== core: CLI --scheme clamped --grid $GRID --directions (radial, unit) --beta" \
     "$BETA_FACTOR x median beta_max"
-echo "   medians in ms: wall and CPU (user+sys) of the whole CLI run, read+wr = wall - total,"
+echo "   medians in ms (wall_min: the fastest run): wall and CPU (user+sys) of the whole CLI run,"
+echo "   read+wr = wall - total,"
 echo "   stages from timing_ms; clamp% = clamped / interior; peak RSS in MB (1e6 bytes)"
 echo "   load average before: $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null)"
-printf '%-16s %8s %9s %6s %4s %9s %9s %8s %8s %8s %8s %8s %9s %7s %7s\n' \
-    mesh vertices beta clamp% runs wall cpu read+wr validate weights solve remesh total \
+printf '%-16s %8s %9s %6s %4s %9s %9s %9s %8s %8s %8s %8s %8s %9s %7s %7s\n' \
+    mesh vertices beta clamp% runs wall wall_min cpu read+wr validate weights solve remesh total \
     peakMB flipped
 solver=
 for name in $mesh_list; do
@@ -179,8 +180,9 @@ for name in $mesh_list; do
     rss_mb=$(awk '{ print $2 * 1024 / 1e6 }' "$tmp/$name.runs" | median)
     io=$(awk '{ print $1 - $7 }' "$tmp/$name.runs" | median)
     echo "$name $nv $wall $rss_mb" >>"$tmp/core.summary"
-    printf '%-16s %8s %9.4g %6s %4s %9.1f %9.1f %8.1f %8.1f %8.1f %8.1f %8.1f %9.1f %7.0f %7s\n' \
-        "$name" "$nv" "$beta" "$clamp_pct" "$runs" "$wall" "$(col 8 "$tmp/$name.runs")" "$io" \
+    printf '%-16s %8s %9.4g %6s %4s %9.1f %9.1f %9.1f %8.1f %8.1f %8.1f %8.1f %8.1f %9.1f %7.0f %7s\n' \
+        "$name" "$nv" "$beta" "$clamp_pct" "$runs" "$wall" \
+        "$(awk '{ print $1 }' "$tmp/$name.runs" | sort -g | head -1)" "$(col 8 "$tmp/$name.runs")" "$io" \
         "$(col 3 "$tmp/$name.runs")" "$(col 4 "$tmp/$name.runs")" \
         "$(col 5 "$tmp/$name.runs")" "$(col 6 "$tmp/$name.runs")" \
         "$(col 7 "$tmp/$name.runs")" "$rss_mb" "$flipped"

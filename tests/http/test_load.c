@@ -18,7 +18,7 @@
 #include "tests/support/http_client.h"
 #include "tests/support/testlib.h"
 
-static char *slow_obj;          /* a GRID_N x GRID_N vertex grid */
+static char *slow_obj; /* a GRID_N x GRID_N vertex grid */
 static size_t slow_len;
 static char *tiny;
 static size_t tiny_len;
@@ -38,8 +38,8 @@ static void make_slow_mesh(int n)
     for (int j = 0; j < n - 1; j++)
         for (int i = 0; i < n - 1; i++) {
             int a = j * n + i + 1, b = a + 1, c = a + n, d = c + 1;
-            len += (size_t)snprintf(slow_obj + len, cap - len, "f %d %d %d\nf %d %d %d\n", a, b,
-                                    d, a, d, c);
+            len += (size_t)snprintf(slow_obj + len, cap - len, "f %d %d %d\nf %d %d %d\n", a, b, d,
+                                    a, d, c);
         }
     slow_len = len;
 }
@@ -61,8 +61,7 @@ static double metric(const struct http_daemon *d, const char *name)
 }
 
 /* Waits up to timeout seconds for metric(name) == want. */
-static bool wait_metric(const struct http_daemon *d, const char *name, double want,
-                        double timeout)
+static bool wait_metric(const struct http_daemon *d, const char *name, double want, double timeout)
 {
     double until = http_now() + timeout;
     while (http_now() < until) {
@@ -85,8 +84,11 @@ struct call {
 static void *call_main(void *arg)
 {
     struct call *c = arg;
-    struct http_req q = {.path = "/v1/parameterize", .content_type = "model/obj",
-                         .body = c->body, .len = c->len, .timeout_ms = c->timeout_ms};
+    struct http_req q = {.path = "/v1/parameterize",
+                         .content_type = "model/obj",
+                         .body = c->body,
+                         .len = c->len,
+                         .timeout_ms = c->timeout_ms};
     http_do(c->d, &q, &c->r);
     return NULL;
 }
@@ -120,14 +122,13 @@ static void test_full_queue_503_while_live(void)
     CHECK(wait_metric(&d, "anisoparam_queue_depth", 1, 20), "the second job never queued");
 
     struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize", .content_type = "model/obj", .body = tiny,
-                         .len = tiny_len};
+    struct http_req q = {
+        .path = "/v1/parameterize", .content_type = "model/obj", .body = tiny, .len = tiny_len};
     double t0 = http_now();
     http_do(&d, &q, &r);
     char code[64];
     CHECK(r.status == 503, "status %ld", r.status);
-    CHECK(http_problem_code(&r, code, sizeof code) && !strcmp(code, "queue_full"), "code %s",
-          code);
+    CHECK(http_problem_code(&r, code, sizeof code) && !strcmp(code, "queue_full"), "code %s", code);
     CHECK(atoi(r.retry_after) >= 1, "Retry-After '%s'", r.retry_after);
     CHECK(http_now() - t0 < 1.0, "503 took %.2f s, not at once", http_now() - t0);
     http_resp_free(&r);
@@ -165,8 +166,8 @@ static void test_client_gone_before_start_is_dropped(void)
     CHECK(metric(&d, "anisoparam_solve_seconds_count") == 1, "solves: %g",
           metric(&d, "anisoparam_solve_seconds_count"));
     struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize", .content_type = "model/obj", .body = tiny,
-                         .len = tiny_len};
+    struct http_req q = {
+        .path = "/v1/parameterize", .content_type = "model/obj", .body = tiny, .len = tiny_len};
     http_do(&d, &q, &r);
     CHECK(r.status == 200, "later request: %ld", r.status);
     http_resp_free(&r);
@@ -190,8 +191,8 @@ static void test_client_gone_mid_job_is_discarded(void)
     CHECK(metric(&d, "anisoparam_workers_busy") == 0, "worker still busy");
     CHECK(http_get(&d, "/livez", NULL) == 200, "livez after");
     struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize", .content_type = "model/obj", .body = tiny,
-                         .len = tiny_len};
+    struct http_req q = {
+        .path = "/v1/parameterize", .content_type = "model/obj", .body = tiny, .len = tiny_len};
     http_do(&d, &q, &r);
     CHECK(r.status == 200, "later request: %ld", r.status);
     http_resp_free(&r);
@@ -204,8 +205,8 @@ static void test_job_timeout_504(void)
     const char *args[] = {"--workers", "1", "--job-timeout", "0.3", NULL};
     CHECK(http_daemon_start(&d, args), "start");
     struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize", .content_type = "model/obj",
-                         .body = slow_obj, .len = slow_len};
+    struct http_req q = {
+        .path = "/v1/parameterize", .content_type = "model/obj", .body = slow_obj, .len = slow_len};
     http_do(&d, &q, &r);
     char code[64];
     CHECK(r.status == 504, "status %ld", r.status);
@@ -256,8 +257,8 @@ static void test_sigterm_past_grace_answers_503(void)
     call_join(&b);
     char code[64];
     CHECK(b.r.status == 503, "queued job: %ld", b.r.status);
-    CHECK(http_problem_code(&b.r, code, sizeof code) && !strcmp(code, "shutting_down"),
-          "code %s", code);
+    CHECK(http_problem_code(&b.r, code, sizeof code) && !strcmp(code, "shutting_down"), "code %s",
+          code);
     call_join(&a);
     CHECK(a.r.status == 503 || a.r.status == 200, "running job: %ld", a.r.status);
     int st = http_daemon_stop(&d, SIGTERM, 30);

@@ -10,18 +10,18 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 
 #include "server/routes.h"
 #include "tests/support/http_client.h"
 #include "tests/support/testlib.h"
 
 static struct http_daemon D;
-static char *tiny;              /* tests/data/http_tiny.obj */
+static char *tiny; /* tests/data/http_tiny.obj */
 static size_t tiny_len;
 
-static const char *const daemon_args[] = {"--workers", "2", "--max-body", "64K",
-                                          "--max-vertices", "100000", "--max-grid", "64x64",
-                                          NULL};
+static const char *const daemon_args[] = {
+    "--workers", "2", "--max-body", "64K", "--max-vertices", "100000", "--max-grid", "64x64", NULL};
 
 /* POSTs body to path; fills r. */
 static void post(const char *path, const char *ctype, const char *body, size_t len,
@@ -125,7 +125,9 @@ static void test_openapi_lists_exactly_the_routes(void)
     const cJSON *ver = cJSON_GetObjectItemCaseSensitive(doc, "openapi");
     CHECK(cJSON_IsString(ver) && !strncmp(ver->valuestring, "3.1", 3), "not OpenAPI 3.1");
     const cJSON *paths = cJSON_GetObjectItemCaseSensitive(doc, "paths");
-    static const struct { const char *method, *path; } table[] = {
+    static const struct {
+        const char *method, *path;
+    } table[] = {
 #define ROW(id, method, path) {method, path},
         SRV_ROUTES(ROW)
 #undef ROW
@@ -133,19 +135,21 @@ static void test_openapi_lists_exactly_the_routes(void)
     int ntable = (int)(sizeof table / sizeof table[0]), ndoc = 0;
     /* Every documented operation is in the server's table... */
     const cJSON *p;
-    cJSON_ArrayForEach(p, paths) {
+    cJSON_ArrayForEach(p, paths)
+    {
         const cJSON *op;
-        cJSON_ArrayForEach(op, p) {
+        cJSON_ArrayForEach(op, p)
+        {
             char method[16];
             size_t k = 0;
             for (; op->string[k] && k + 1 < sizeof method; k++)
-                method[k] = (char)(op->string[k] - (op->string[k] >= 'a' && op->string[k] <= 'z'
-                                                        ? 'a' - 'A' : 0));
+                method[k] = (char)(op->string[k] -
+                                   (op->string[k] >= 'a' && op->string[k] <= 'z' ? 'a' - 'A' : 0));
             method[k] = '\0';
             bool found = false;
             for (int i = 0; i < ntable; i++)
-                found = found || (!strcmp(table[i].path, p->string) &&
-                                  !strcmp(table[i].method, method));
+                found = found ||
+                        (!strcmp(table[i].path, p->string) && !strcmp(table[i].method, method));
             CHECK(found, "documented %s %s is not a route of the server", method, p->string);
             ndoc++;
         }
@@ -162,8 +166,10 @@ static void test_openapi_lists_exactly_the_routes(void)
         CHECK(item && cJSON_GetObjectItemCaseSensitive(item, lower), "%s %s undocumented",
               table[i].method, table[i].path);
         struct http_resp a;
-        struct http_req q = {.method = table[i].method, .path = table[i].path,
-                             .content_type = "model/obj", .body = tiny,
+        struct http_req q = {.method = table[i].method,
+                             .path = table[i].path,
+                             .content_type = "model/obj",
+                             .body = tiny,
                              .len = !strcmp(table[i].method, "POST") ? tiny_len : 0};
         if (strcmp(table[i].method, "POST") != 0)
             q.body = NULL, q.content_type = NULL;
@@ -200,8 +206,11 @@ static void test_405_with_allow(void)
 static void test_406_unacceptable(void)
 {
     struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize", .content_type = "model/obj",
-                         .body = tiny, .len = tiny_len, .accept = "image/png"};
+    struct http_req q = {.path = "/v1/parameterize",
+                         .content_type = "model/obj",
+                         .body = tiny,
+                         .len = tiny_len,
+                         .accept = "image/png"};
     http_do(&D, &q, &r);
     check_problem(&r, 406, "not_acceptable");
     http_resp_free(&r);
@@ -252,8 +261,11 @@ static void test_413_chunked_over_limit(void)
     char *big = malloc(n);
     memset(big, '\n', n);
     struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize", .content_type = "model/obj", .body = big,
-                         .len = n, .chunked = true};
+    struct http_req q = {.path = "/v1/parameterize",
+                         .content_type = "model/obj",
+                         .body = big,
+                         .len = n,
+                         .chunked = true};
     http_do(&D, &q, &r);
     check_problem(&r, 413, "body_too_large");
     http_resp_free(&r);
@@ -263,8 +275,11 @@ static void test_413_chunked_over_limit(void)
 static void test_chunked_within_limit_solves(void)
 {
     struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize", .content_type = "model/obj", .body = tiny,
-                         .len = tiny_len, .chunked = true};
+    struct http_req q = {.path = "/v1/parameterize",
+                         .content_type = "model/obj",
+                         .body = tiny,
+                         .len = tiny_len,
+                         .chunked = true};
     http_do(&D, &q, &r);
     CHECK(r.status == 200, "status %ld: %.200s", r.status, r.body);
     http_resp_free(&r);
@@ -277,8 +292,8 @@ static void test_413_too_many_vertices(void)
     const char *args[] = {"--max-vertices", "4", NULL};
     CHECK(http_daemon_start(&d2, args), "second daemon");
     struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize", .content_type = "model/obj", .body = tiny,
-                         .len = tiny_len};
+    struct http_req q = {
+        .path = "/v1/parameterize", .content_type = "model/obj", .body = tiny, .len = tiny_len};
     http_do(&d2, &q, &r);
     check_problem(&r, 413, "too_many_vertices");
     http_resp_free(&r);
@@ -409,16 +424,17 @@ static void test_422_closed_surface(void)
     check_fixture_422("http_closed.obj", "closed_surface");
 }
 
-/* The anisoparam_requests_in_flight gauge (the /metrics request itself
- * counts one). */
+/* The anisoparam_parameterize_in_flight gauge: POST requests not yet
+ * completed. (Not the all-routes gauge: the previous /metrics request may
+ * still be completing on its connection when the next one is counted.) */
 static long in_flight(void)
 {
     struct http_resp r;
     long v = -1;
     if (http_get(&D, "/metrics", &r) == 200) {
-        const char *p = strstr(r.body, "\nanisoparam_requests_in_flight ");
+        const char *p = strstr(r.body, "\nanisoparam_parameterize_in_flight ");
         if (p)
-            v = atol(p + strlen("\nanisoparam_requests_in_flight "));
+            v = atol(p + strlen("\nanisoparam_parameterize_in_flight "));
     }
     http_resp_free(&r);
     return v;
@@ -437,9 +453,9 @@ static void test_truncated_body_then_close(void)
     for (int i = 0; i < 50; i++)
         CHECK(http_raw_send_close(D.port, req, (size_t)k + 100), "send %d", i);
     double until = http_now() + 2;
-    while (in_flight() != 1 && http_now() < until)
+    while (in_flight() != 0 && http_now() < until)
         http_sleep_ms(20);
-    CHECK(in_flight() == 1, "%ld requests still open after their clients left", in_flight() - 1);
+    CHECK(in_flight() == 0, "%ld requests still open after their clients left", in_flight());
     CHECK(http_daemon_alive(&D), "daemon died");
     CHECK(http_get(&D, "/livez", NULL) == 200, "livez after truncated body");
     struct http_resp r;
@@ -472,6 +488,86 @@ static void test_one_log_line_per_request(void)
     free(log);
 }
 
+/* /v1/version's "workers" of a daemon started with this environment and
+ * these flags. */
+static long workers_of(const char *env, const char *const *args)
+{
+    struct http_daemon d;
+    long w = -1;
+    if (env)
+        setenv("ANISOPARAM_WORKERS", env, 1);
+    bool up = http_daemon_start(&d, args);
+    unsetenv("ANISOPARAM_WORKERS");
+    if (!up)
+        return -1;
+    struct http_resp r;
+    if (http_get(&d, "/v1/version", &r) == 200) {
+        cJSON *doc = cJSON_Parse(r.body);
+        const cJSON *v = cJSON_GetObjectItemCaseSensitive(doc, "workers");
+        if (cJSON_IsNumber(v))
+            w = (long)v->valuedouble;
+        cJSON_Delete(doc);
+    }
+    http_resp_free(&r);
+    if (http_daemon_stop(&d, 0, 10) != 0)
+        w = -2;
+    return w;
+}
+
+static void test_env_sets_and_flag_wins(void)
+{
+    const char *const flag[] = {"--workers", "2", NULL};
+    long env_only = workers_of("3", NULL), both = workers_of("3", flag);
+    CHECK(env_only == 3, "ANISOPARAM_WORKERS=3 gave %ld workers", env_only);
+    CHECK(both == 2, "--workers 2 with ANISOPARAM_WORKERS=3 gave %ld", both);
+}
+
+static void test_json_log_format(void)
+{
+    struct http_daemon d;
+    setenv("ANISOPARAM_LOG_FORMAT", "json", 1);
+    bool up = http_daemon_start(&d, NULL);
+    unsetenv("ANISOPARAM_LOG_FORMAT");
+    CHECK(up, "start");
+    if (!up)
+        return;
+    http_get(&d, "/livez", NULL);
+    http_sleep_ms(50);
+    char *log = http_daemon_log(&d);
+    const char *line = strstr(log, "{\"time\"");
+    bool found = false;
+    for (; line; line = strstr(line + 1, "{\"time\"")) {
+        const char *eol = strchr(line, '\n');
+        char *one = strndup(line, eol ? (size_t)(eol - line) : strlen(line));
+        cJSON *doc = cJSON_Parse(one);
+        const cJSON *path = cJSON_GetObjectItemCaseSensitive(doc, "path");
+        if (cJSON_IsString(path) && !strcmp(path->valuestring, "/livez")) {
+            found = cJSON_IsNumber(cJSON_GetObjectItem(doc, "status")) &&
+                    cJSON_IsNumber(cJSON_GetObjectItem(doc, "ms")) &&
+                    cJSON_IsNumber(cJSON_GetObjectItem(doc, "bytes"));
+        }
+        cJSON_Delete(doc);
+        free(one);
+    }
+    CHECK(found, "no JSON log line for GET /livez in:\n%s", log);
+    free(log);
+    CHECK(http_daemon_stop(&d, 0, 10) == 0, "exit status");
+}
+
+static void test_bad_flag_and_help(void)
+{
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "%s/anisoparamd --help | grep -q -- --max-body", test_build_dir());
+    CHECK(system(cmd) == 0, "--help does not list --max-body");
+    snprintf(cmd, sizeof cmd, "%s/anisoparamd --max-body 12Q 2>/dev/null", test_build_dir());
+    int st = system(cmd);
+    CHECK(st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 2, "bad --max-body exit %d", st);
+    snprintf(cmd, sizeof cmd, "ANISOPARAM_PORT=notaport %s/anisoparamd 2>/dev/null",
+             test_build_dir());
+    st = system(cmd);
+    CHECK(st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 2, "bad ANISOPARAM_PORT exit %d", st);
+}
+
 static const struct test_case cases[] = {
     {"livez answers 200 JSON", test_livez},
     {"readyz answers 200 when idle", test_readyz_when_idle},
@@ -485,7 +581,8 @@ static const struct test_case cases[] = {
     {"wrong method is 405 with Allow", test_405_with_allow},
     {"unacceptable Accept is 406", test_406_unacceptable},
     {"POST without length or chunking is 411", test_411_length_required},
-    {"Content-Length over --max-body is 413 before any body byte", test_413_refused_before_the_body},
+    {"Content-Length over --max-body is 413 before any body byte",
+     test_413_refused_before_the_body},
     {"curl upload over the limit gets 413 before finishing", test_413_curl_upload_stops_early},
     {"chunked body over the limit is 413", test_413_chunked_over_limit},
     {"chunked body within the limit solves", test_chunked_within_limit_solves},
@@ -503,6 +600,9 @@ static const struct test_case cases[] = {
     {"closed surface is 422", test_422_closed_surface},
     {"truncated body then close leaves the daemon healthy", test_truncated_body_then_close},
     {"one log line per request with status, ms and vertices", test_one_log_line_per_request},
+    {"ANISOPARAM_WORKERS sets the workers and --workers wins", test_env_sets_and_flag_wins},
+    {"ANISOPARAM_LOG_FORMAT=json writes JSON request lines", test_json_log_format},
+    {"--help lists the flags; bad flag or variable exits 2", test_bad_flag_and_help},
 };
 
 int main(int argc, char **argv)

@@ -20,17 +20,17 @@
 #include "tests/support/http_client.h"
 #include "tests/support/testlib.h"
 
-#define WORKERS 2
+#define WORKERS    2
 #define CONCURRENT (8 * WORKERS)
 
 static struct http_daemon D;
-static char *mesh_obj;          /* the shared mesh as OBJ text */
+static char *mesh_obj; /* the shared mesh as OBJ text */
 static size_t mesh_len;
-static char *dirs_text;         /* "x y z" per face */
-static char *dirs_json;         /* [[x,y,z],...] */
-static char *mesh_json;         /* {"vertices": ..., "faces": ...} */
-static cJSON *cli_doc;          /* the CLI's --out-json */
-static char *cli_obj, *cli_grid;   /* the CLI's --out-obj and --out-grid-obj */
+static char *dirs_text;          /* "x y z" per face */
+static char *dirs_json;          /* [[x,y,z],...] */
+static char *mesh_json;          /* {"vertices": ..., "faces": ...} */
+static cJSON *cli_doc;           /* the CLI's --out-json */
+static char *cli_obj, *cli_grid; /* the CLI's --out-obj and --out-grid-obj */
 static size_t cli_obj_len, cli_grid_len;
 static char tmpdir[256];
 
@@ -48,11 +48,11 @@ static void obj_to_json(const char *text, int *nf_out)
         double x, y, z;
         int a, b, c;
         if (sscanf(p, "v %lf %lf %lf", &x, &y, &z) == 3 && p[1] == ' ') {
-            vl += (size_t)snprintf(vs + vl, cap - vl, "%s[%.17g,%.17g,%.17g]", nvs++ ? "," : "",
-                                   x, y, z);
+            vl += (size_t)snprintf(vs + vl, cap - vl, "%s[%.17g,%.17g,%.17g]", nvs++ ? "," : "", x,
+                                   y, z);
         } else if (sscanf(p, "f %d %d %d", &a, &b, &c) == 3) {
-            fl += (size_t)snprintf(fs + fl, cap - fl, "%s[%d,%d,%d]", nf++ ? "," : "", a - 1,
-                                   b - 1, c - 1);
+            fl += (size_t)snprintf(fs + fl, cap - fl, "%s[%d,%d,%d]", nf++ ? "," : "", a - 1, b - 1,
+                                   c - 1);
         }
     }
     len = vl + fl + 64;
@@ -156,8 +156,7 @@ static void check_same(const struct http_resp *r)
 {
     char why[200] = "";
     CHECK(r->status == 200, "status %ld: %.300s", r->status, r->body);
-    CHECK(strstr(r->content_type, "application/json") != NULL, "content type %s",
-          r->content_type);
+    CHECK(strstr(r->content_type, "application/json") != NULL, "content type %s", r->content_type);
     CHECK(r->status == 200 && same_as_cli(r->body, why, sizeof why), "%s", why);
 }
 
@@ -177,8 +176,10 @@ static void test_json_mesh(void)
     snprintf(member, n, "\"mesh\": %s", mesh_json);
     char *body = json_request(member);
     struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize", .content_type = "application/json",
-                         .body = body, .len = strlen(body)};
+    struct http_req q = {.path = "/v1/parameterize",
+                         .content_type = "application/json",
+                         .body = body,
+                         .len = strlen(body)};
     http_do(&D, &q, &r);
     check_same(&r);
     http_resp_free(&r);
@@ -195,8 +196,10 @@ static void test_json_obj_text(void)
     snprintf(member, n, "\"obj\": %s", quoted);
     char *body = json_request(member);
     struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize", .content_type = "application/json",
-                         .body = body, .len = strlen(body)};
+    struct http_req q = {.path = "/v1/parameterize",
+                         .content_type = "application/json",
+                         .body = body,
+                         .len = strlen(body)};
     http_do(&D, &q, &r);
     check_same(&r);
     http_resp_free(&r);
@@ -237,13 +240,31 @@ static void test_multipart_params_part(void)
     http_resp_free(&r);
 }
 
+static void test_multipart_json_mesh_part(void)
+{
+    /* The mesh part recognised by content: JSON, labelled octet-stream. */
+    struct http_part parts[] = {
+        {"mesh", mesh_json, strlen(mesh_json), "patch.json"},
+        {"directions", dirs_text, strlen(dirs_text), "dirs.txt"},
+        {"beta", "2", 1, NULL},
+        {"grid", "16x12", 5, NULL},
+    };
+    struct http_resp r;
+    struct http_req q = {.path = "/v1/parameterize", .parts = parts, .nparts = 4};
+    http_do(&D, &q, &r);
+    check_same(&r);
+    http_resp_free(&r);
+}
+
 /* The raw OBJ form carries no directions, so it is compared against the
  * same request made as JSON with OBJ text and no directions. */
 static void test_raw_obj_matches_json_form(void)
 {
     struct http_resp r, j;
     struct http_req q = {.path = "/v1/parameterize?" QUERY "&scheme=floater",
-                         .content_type = "model/obj", .body = mesh_obj, .len = mesh_len};
+                         .content_type = "model/obj",
+                         .body = mesh_obj,
+                         .len = mesh_len};
     http_do(&D, &q, &r);
     CHECK(r.status == 200, "raw status %ld: %.200s", r.status, r.body);
     cJSON *s = cJSON_CreateString(mesh_obj);
@@ -252,8 +273,10 @@ static void test_raw_obj_matches_json_form(void)
     char *body = malloc(n);
     snprintf(body, n, "{\"obj\": %s, \"beta\": 2, \"grid\": [16, 12], \"scheme\": \"floater\"}",
              quoted);
-    struct http_req qj = {.path = "/v1/parameterize", .content_type = "application/json",
-                          .body = body, .len = strlen(body)};
+    struct http_req qj = {.path = "/v1/parameterize",
+                          .content_type = "application/json",
+                          .body = body,
+                          .len = strlen(body)};
     http_do(&D, &qj, &j);
     CHECK(j.status == 200, "json status %ld", j.status);
     cJSON *a = cJSON_Parse(r.body), *b = cJSON_Parse(j.body);
@@ -276,8 +299,10 @@ static void test_raw_text_plain_without_field_is_cli_without_field(void)
     /* text/plain OBJ, beta=2 but no field: compare to the JSON form too, as
      * a second content type on the raw path. */
     struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize?" QUERY, .content_type = "text/plain",
-                         .body = mesh_obj, .len = mesh_len};
+    struct http_req q = {.path = "/v1/parameterize?" QUERY,
+                         .content_type = "text/plain",
+                         .body = mesh_obj,
+                         .len = mesh_len};
     http_do(&D, &q, &r);
     CHECK(r.status == 200, "status %ld: %.200s", r.status, r.body);
     cJSON *doc = cJSON_Parse(r.body);
@@ -297,8 +322,8 @@ static void test_obj_response_is_cli_out_obj(void)
         {"grid", "16x12", 5, NULL},
     };
     struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize", .parts = parts, .nparts = 4,
-                         .accept = "model/obj"};
+    struct http_req q = {
+        .path = "/v1/parameterize", .parts = parts, .nparts = 4, .accept = "model/obj"};
     http_do(&D, &q, &r);
     CHECK(r.status == 200, "status %ld: %.200s", r.status, r.body);
     CHECK(strstr(r.content_type, "model/obj") != NULL, "content type %s", r.content_type);
@@ -317,22 +342,24 @@ static void test_grid_obj_response_is_cli_out_grid_obj(void)
         {"grid", "16x12", 5, NULL},
     };
     struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize?output=grid", .parts = parts, .nparts = 4,
-                         .accept = "model/obj"};
+    struct http_req q = {
+        .path = "/v1/parameterize?output=grid", .parts = parts, .nparts = 4, .accept = "model/obj"};
     http_do(&D, &q, &r);
     CHECK(r.status == 200, "status %ld: %.200s", r.status, r.body);
     CHECK(strstr(r.content_type, "model/obj") != NULL, "content type %s", r.content_type);
     CHECK(r.len == cli_grid_len && !memcmp(r.body, cli_grid, r.len),
-          "grid OBJ differs from the CLI's --out-grid-obj (%zu vs %zu bytes)", r.len,
-          cli_grid_len);
+          "grid OBJ differs from the CLI's --out-grid-obj (%zu vs %zu bytes)", r.len, cli_grid_len);
     http_resp_free(&r);
 }
 
 static void test_grid_output_needs_grid(void)
 {
     struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize?output=grid", .content_type = "model/obj",
-                         .body = mesh_obj, .len = mesh_len, .accept = "model/obj"};
+    struct http_req q = {.path = "/v1/parameterize?output=grid",
+                         .content_type = "model/obj",
+                         .body = mesh_obj,
+                         .len = mesh_len,
+                         .accept = "model/obj"};
     http_do(&D, &q, &r);
     CHECK(r.status == 400, "status %ld", r.status);
     http_resp_free(&r);
@@ -384,6 +411,7 @@ static const struct test_case cases[] = {
     {"JSON with OBJ text gives the CLI's document", test_json_obj_text},
     {"multipart as curl -F sends it gives the CLI's document", test_multipart_as_curl_sends_it},
     {"multipart with a params JSON part gives the CLI's document", test_multipart_params_part},
+    {"multipart with a JSON mesh part gives the CLI's document", test_multipart_json_mesh_part},
     {"raw model/obj with query parameters equals the JSON form", test_raw_obj_matches_json_form},
     {"raw text/plain OBJ solves", test_raw_text_plain_without_field_is_cli_without_field},
     {"Accept: model/obj is the CLI's --out-obj, byte for byte", test_obj_response_is_cli_out_obj},
@@ -421,7 +449,7 @@ int main(int argc, char **argv)
     rc = test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
     if (http_daemon_stop(&D, 0, 10) != 0)
         rc = 1;
-cleanup: {
+cleanup : {
     char cmd[600];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
     if (system(cmd) != 0)

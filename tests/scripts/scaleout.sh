@@ -50,7 +50,7 @@ check() { # check COND-EXIT-STATUS MESSAGE
     if [ "$1" -eq 0 ]; then ok "$2"; else notok "$2"; fi
 }
 alive() { # a running (not zombie) process
-    [ -r "/proc/$1/stat" ] && ! grep -q '^[0-9]* (.*) Z' "/proc/$1/stat"
+    [ -r "/proc/$1/stat" ] && ! grep -q '^[0-9]* (.*) Z' "/proc/$1/stat" 2>/dev/null
 }
 wait_for() { # wait_for PID SECONDS: its exit status (137 if it had to be killed at the deadline)
     local i
@@ -278,7 +278,6 @@ for _ in $(seq 1 2400); do
             sleep 0.1
         done
         kill -TERM "${PIDS[$STOP]}"
-        T_STOP=$(date +%s.%N)
         stopped_at=$n
     fi
     alive "$XARGS" || break
@@ -292,11 +291,16 @@ rc=""
 if [ -n "$stopped_at" ]; then
     wait_for "${PIDS[$STOP]}" 40
     rc=$?
-    DRAIN_SECS=$(awk -v a="$T_STOP" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
 fi
+# The drain as the replica logged it: from "draining" to "stopped".
+t1=$(sed -n 's/^\([0-9T:.-]*Z\) .*draining.*/\1/p' "$TMP/r$STOP.log" | head -n 1)
+t2=$(sed -n 's/^\([0-9T:.-]*Z\) .*stopped.*/\1/p' "$TMP/r$STOP.log" | tail -n 1)
+DRAIN_SECS=?
+[ -n "$t1" ] && [ -n "$t2" ] && DRAIN_SECS=$(awk -v a="$(date -d "$t1" +%s.%N)" -v b="$(date -d "$t2" +%s.%N)" \
+    'BEGIN { printf "%.2f", b - a }')
 check $([ -n "$stopped_at" ] && [ "${busy:-0}" -ge 1 ]; echo $?) \
     "SIGTERM to replica $STOP after $stopped_at answers, with ${busy:-0} worker(s) busy"
-check $([ "$rc" = 0 ]; echo $?) "replica $STOP drained and exited 0 (status ${rc:-none}, within ${DRAIN_SECS:-?} s)"
+check $([ "$rc" = 0 ]; echo $?) "replica $STOP drained and exited 0 (status ${rc:-none}; drain took $DRAIN_SECS s)"
 unset 'PIDS[$STOP]'
 
 got=$(find "$TMP/out" -name '*.status' | wc -l)

@@ -164,7 +164,9 @@ int http_daemon_stop(struct http_daemon *d, int sig, double timeout)
     close(d->err_fd);
     if (rc != 0)
         fprintf(stderr, "# daemon exit status %d; its stderr ends:\n%s\n", rc,
-                d->log_len > 3000 ? d->log + d->log_len - 3000 : d->log ? d->log : "");
+                d->log_len > 3000 ? d->log + d->log_len - 3000
+                : d->log          ? d->log
+                                  : "");
     free(d->log);
     d->log = NULL;
     d->log_len = d->log_cap = 0;

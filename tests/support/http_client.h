@@ -16,11 +16,11 @@
 struct http_daemon {
     pid_t pid;
     int port;
-    char base[64];              /* "http://127.0.0.1:PORT" */
-    int err_fd;                 /* the daemon's stderr, read by a thread */
+    char base[64]; /* "http://127.0.0.1:PORT" */
+    int err_fd;    /* the daemon's stderr, read by a thread */
     pthread_t reader;
     pthread_mutex_t mu;
-    char *log;                  /* everything it wrote on stderr so far */
+    char *log; /* everything it wrote on stderr so far */
     size_t log_len, log_cap;
 };
 
@@ -36,35 +36,35 @@ bool http_daemon_alive(struct http_daemon *d);
 char *http_daemon_log(struct http_daemon *d);
 
 struct http_resp {
-    long status;                /* 0 if no response */
-    int curl_code;              /* CURLcode */
-    char *body;                 /* NUL-terminated, caller frees via http_resp_free */
+    long status;   /* 0 if no response */
+    int curl_code; /* CURLcode */
+    char *body;    /* NUL-terminated, caller frees via http_resp_free */
     size_t len;
     char content_type[128];
     char retry_after[32];
     char allow[64];
-    double seconds;             /* total time */
-    long long uploaded;         /* request body bytes curl sent */
+    double seconds;     /* total time */
+    long long uploaded; /* request body bytes curl sent */
 };
 
 struct http_part {
     const char *name;
     const char *data;
     size_t len;
-    const char *filename;       /* non-NULL: sent as a file (as curl -F name=@file) */
+    const char *filename; /* non-NULL: sent as a file (as curl -F name=@file) */
 };
 
 struct http_req {
-    const char *method;         /* NULL: GET, or POST with a body */
-    const char *path;           /* with query string */
-    const char *content_type;   /* NULL: none sent */
+    const char *method;       /* NULL: GET, or POST with a body */
+    const char *path;         /* with query string */
+    const char *content_type; /* NULL: none sent */
     const char *body;
     size_t len;
     const char *accept;
-    const struct http_part *parts;  /* multipart/form-data when nparts > 0 */
+    const struct http_part *parts; /* multipart/form-data when nparts > 0 */
     int nparts;
-    bool chunked;               /* Transfer-Encoding: chunked instead of Content-Length */
-    long timeout_ms;            /* 0: 60 s */
+    bool chunked;    /* Transfer-Encoding: chunked instead of Content-Length */
+    long timeout_ms; /* 0: 60 s */
 };
 
 void http_resp_free(struct http_resp *r);
