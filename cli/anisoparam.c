@@ -10,6 +10,7 @@
 #include "api/buf.h"
 #include "api/error.h"
 #include "api/mesh_io.h"
+#include "api/process_tuning.h"
 #include "api/request.h"
 #include "core/ap.h"
 
@@ -169,6 +170,7 @@ int main(int argc, char **argv)
     size_t len = 0;
     int rc;
 
+    api_tune_process_memory(argv);
     memset(&res, 0, sizeof res);
     api_buf_init(&out);
     api_request_init(&req);

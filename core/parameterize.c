@@ -132,7 +132,7 @@ enum ap_status ap_parameterize(const struct ap_mesh *m, const struct ap_options 
     st = ap_solve_interior(&topo, alpha, res->uv, &res->residual, err);
     if (st != AP_OK)
         goto fail;
-    res->solver_name = ap_solver_name();
+    res->solver_name = ap_solver_name(topo.n_interior);
     res->ms.solve = now_ms() - t1;
     free(alpha);
     alpha = NULL;

@@ -6,7 +6,8 @@
  * A is n_interior x n_interior, row r = t->interior_index[i], with a unit
  * diagonal and -α_ij off it; its pattern is the one-ring adjacency, hence
  * structurally symmetric. b_u, b_v collect the boundary terms. A is factorized
- * once with UMFPACK and both right-hand sides are solved with that factor.
+ * once (KLU or UMFPACK, by size) and both right-hand sides are solved with
+ * that factor.
  *
  * A         the system matrix above; assembled row by row (CSR of A)
  * b_u, b_v  right-hand sides (boundary UVs weighted by α)
@@ -49,15 +50,19 @@
  * 10.6M, or 8.2M with AMD on 5k-vertex leaves, vs 7.6M at 100k)
  * and was dropped.
  *
- * Hence: CSR of A handed to UMFPACK as the CSC of A^T and solved with
- * UMFPACK_At (no transposition pass, ~115 MB less at 1M),
- * UMFPACK_STRATEGY_SYMMETRIC, UMFPACK_ORDERING_AMD. The 1M solve misses the
- * 10 s target (about 14 s, 1.95 GB peak).
+ * Hence, for systems of KLU_MAX_UNKNOWNS and more: CSR of A handed to
+ * UMFPACK as the CSC of A^T and solved with UMFPACK_At (no transposition
+ * pass, ~115 MB less at 1M), UMFPACK_STRATEGY_SYMMETRIC, UMFPACK_ORDERING_AMD,
+ * one refinement step. Below that, KLU (see KLU_MAX_UNKNOWNS). Page faults on
+ * fresh memory are a large share of the time at every size on this machine;
+ * the CLI and the daemon tune malloc in main() (the core sets no globals).
  */
 #include "core/solve.h"
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
+#include <klu.h>
 #include <umfpack.h>
 
 /* A relative residual above this is not a solution: a well-posed system of
@@ -66,13 +71,26 @@
 
 #define STR_(x) #x
 #define STR(x)  STR_(x)
-#define SOLVER_NAME                                                                                \
+#define UMFPACK_NAME                                                                               \
     "UMFPACK " STR(UMFPACK_MAIN_VERSION) "." STR(UMFPACK_SUB_VERSION) "." STR(                     \
         UMFPACK_SUBSUB_VERSION) " (AMD ordering)"
+#define KLU_NAME "KLU " STR(KLU_MAIN_VERSION) "." STR(KLU_SUB_VERSION) "." STR(KLU_SUBSUB_VERSION) " (AMD ordering)"
 
-const char *ap_solver_name(void)
+/* Below this many unknowns KLU is faster: UMFPACK's frontal machinery and
+ * its workspace (page faults on fresh memory) cost more than they save on a
+ * small system. Measured crossover (tuned malloc, flat grids, 1 BLAS thread):
+ *     unknowns   KLU (btf off)   UMFPACK
+ *     1k         1.1 ms          2.3-2.6 ms   (9.3 ms with default malloc)
+ *     5k         10.4 ms         13.6 ms
+ *     10k        25.8 ms         34.9 ms
+ *     20k        74 ms           67 ms
+ *     100k       1.97 s          1.03 s
+ * KLU has no BLAS and no refinement; its residual is 1e-15..1e-14. */
+#define KLU_MAX_UNKNOWNS 15000
+
+const char *ap_solver_name(int n_interior)
 {
-    return SOLVER_NAME;
+    return n_interior < KLU_MAX_UNKNOWNS ? KLU_NAME : UMFPACK_NAME;
 }
 
 /* The system in compressed rows: row r holds the columns Aj[Ap[r]..Ap[r+1]-1]
@@ -234,15 +252,109 @@ static enum ap_status umfpack_failure(struct ap_error *err, const char *stage, i
                         umfpack_meaning(status));
 }
 
+/* Factorizes A once with UMFPACK and solves for both coordinates. The CSR
+ * arrays of A are the CSC arrays of A^T: factorize A^T and solve with
+ * UMFPACK_At, which saves a transposition. */
+static enum ap_status solve_umfpack(const struct system *s, double *x, double *rcond,
+                                    struct ap_error *err)
+{
+    void *symbolic = NULL, *numeric = NULL;
+    double control[UMFPACK_CONTROL], info[UMFPACK_INFO];
+    enum ap_status st = AP_OK;
+    int status;
+
+    umfpack_dl_defaults(control);
+    control[UMFPACK_STRATEGY] = UMFPACK_STRATEGY_SYMMETRIC;
+    control[UMFPACK_ORDERING] = UMFPACK_ORDERING_AMD;
+    /* One refinement step keeps the residual at ~5e-15 and costs half of
+     * the default two (1.0 s vs 1.5 s of solves at 1M unknowns). */
+    control[UMFPACK_IRSTEP] = 1;
+
+    status = umfpack_dl_symbolic(s->n, s->n, s->Ap, s->Aj, s->Ax, &symbolic, control, info);
+    if (status != UMFPACK_OK) {
+        st = umfpack_failure(err, "symbolic analysis", status);
+        goto free_factors;
+    }
+    status = umfpack_dl_numeric(s->Ap, s->Aj, s->Ax, symbolic, &numeric, control, info);
+    if (status != UMFPACK_OK) {
+        st = umfpack_failure(err, "numeric factorization", status);
+        goto free_factors;
+    }
+    *rcond = info[UMFPACK_RCOND];
+    for (int c = 0; c < 2; c++) {
+        status = umfpack_dl_solve(UMFPACK_At, s->Ap, s->Aj, s->Ax, x + c * s->n, s->b + c * s->n,
+                                  numeric, control, info);
+        if (status != UMFPACK_OK) {
+            st = umfpack_failure(err, "solve", status);
+            goto free_factors;
+        }
+    }
+
+free_factors:
+    umfpack_dl_free_numeric(&numeric);
+    umfpack_dl_free_symbolic(&symbolic);
+    return st;
+}
+
+static const char *klu_meaning(int status)
+{
+    switch (status) {
+    case KLU_SINGULAR:
+        return "singular matrix";
+    case KLU_OUT_OF_MEMORY:
+        return "out of memory";
+    case KLU_INVALID:
+        return "invalid matrix";
+    case KLU_TOO_LARGE:
+        return "integer overflow";
+    default:
+        return "unknown status";
+    }
+}
+
+/* The same with KLU, for small systems (KLU_MAX_UNKNOWNS): factor of A^T,
+ * transposed solve, both right-hand sides at once. */
+static enum ap_status solve_klu(const struct system *s, double *x, double *rcond,
+                                struct ap_error *err)
+{
+    klu_l_common common;
+    klu_l_symbolic *symbolic = NULL;
+    klu_l_numeric *numeric = NULL;
+    enum ap_status st = AP_OK;
+
+    klu_l_defaults(&common);
+    common.btf = 0;             /* one irreducible block: BTF is wasted work */
+    common.ordering = 0;        /* AMD; COLAMD fills 1.4-1.7x more here */
+    symbolic = klu_l_analyze(s->n, s->Ap, s->Aj, &common);
+    if (symbolic)
+        numeric = klu_l_factor(s->Ap, s->Aj, s->Ax, symbolic, &common);
+    if (!symbolic || !numeric || common.status != KLU_OK) {
+        st = common.status == KLU_OUT_OF_MEMORY ? AP_ENOMEM : AP_ESOLVE;
+        ap_error_set(err, st, -1, "KLU %s failed: status %ld (%s)",
+                     symbolic ? "factorization" : "analysis", (long)common.status,
+                     klu_meaning(common.status));
+        goto free_factors;
+    }
+    memcpy(x, s->b, 2 * (size_t)s->n * sizeof *x);
+    if (!klu_l_tsolve(symbolic, numeric, s->n, 2, x, &common)) {
+        st = ap_error_set(err, AP_ESOLVE, -1, "KLU solve failed: status %ld (%s)", (long)common.status,
+                          klu_meaning(common.status));
+        goto free_factors;
+    }
+    *rcond = klu_l_rcond(symbolic, numeric, &common) ? common.rcond : NAN;
+
+free_factors:
+    klu_l_free_numeric(&numeric, &common);
+    klu_l_free_symbolic(&symbolic, &common);
+    return st;
+}
+
 enum ap_status ap_solve_interior(const struct ap_topology *t, const double *alpha, double *uv,
                                  double *residual, struct ap_error *err)
 {
     struct system s = {0};
-    void *symbolic = NULL, *numeric = NULL;
-    double *x = NULL;
-    double control[UMFPACK_CONTROL], info[UMFPACK_INFO];
+    double *x = NULL, rcond = NAN;
     enum ap_status st;
-    int status;
 
     *residual = 0.0;
     if (t->n_interior == 0)
@@ -256,36 +368,17 @@ enum ap_status ap_solve_interior(const struct ap_topology *t, const double *alph
         goto out_free;
     }
 
-    umfpack_dl_defaults(control);
-    control[UMFPACK_STRATEGY] = UMFPACK_STRATEGY_SYMMETRIC;
-    control[UMFPACK_ORDERING] = UMFPACK_ORDERING_AMD;
-
-    /* The CSR arrays of A are the CSC arrays of A^T: factorize A^T and solve
-     * with UMFPACK_At, which saves a transposition. */
-    status = umfpack_dl_symbolic(s.n, s.n, s.Ap, s.Aj, s.Ax, &symbolic, control, info);
-    if (status != UMFPACK_OK) {
-        st = umfpack_failure(err, "symbolic analysis", status);
+    if (s.n < KLU_MAX_UNKNOWNS)
+        st = solve_klu(&s, x, &rcond, err);
+    else
+        st = solve_umfpack(&s, x, &rcond, err);
+    if (st != AP_OK)
         goto out_free;
-    }
-    status = umfpack_dl_numeric(s.Ap, s.Aj, s.Ax, symbolic, &numeric, control, info);
-    if (status != UMFPACK_OK) {
-        st = umfpack_failure(err, "numeric factorization", status);
-        goto out_free;
-    }
-    double rcond = info[UMFPACK_RCOND];
-    for (int c = 0; c < 2; c++) {
-        status = umfpack_dl_solve(UMFPACK_At, s.Ap, s.Aj, s.Ax, x + c * s.n, s.b + c * s.n, numeric,
-                                  control, info);
-        if (status != UMFPACK_OK) {
-            st = umfpack_failure(err, "solve", status);
-            goto out_free;
-        }
-    }
     for (long r = 0; r < 2 * s.n; r++) {
         if (!isfinite(x[r])) {
             int v = t->interior_vertex[r % s.n];
             st = ap_error_set(err, AP_ESOLVE, v,
-                              "UMFPACK returned a non-finite %s at interior vertex %d",
+                              "the solver returned a non-finite %s at interior vertex %d",
                               r < s.n ? "u" : "v", v);
             goto out_free;
         }
@@ -295,7 +388,7 @@ enum ap_status ap_solve_interior(const struct ap_topology *t, const double *alph
     double rv = relative_residual(&s, x + s.n, s.b + s.n);
     if (!(fmax(ru, rv) <= MAX_RESIDUAL)) {
         st = ap_error_set(err, AP_ESOLVE, -1,
-                          "UMFPACK solution is inaccurate: relative residual %.3g (u) / %.3g (v), "
+                          "the solution is inaccurate: relative residual %.3g (u) / %.3g (v), "
                           "estimated reciprocal condition number %.3g",
                           ru, rv, rcond);
         goto out_free;
@@ -309,8 +402,6 @@ enum ap_status ap_solve_interior(const struct ap_topology *t, const double *alph
     st = AP_OK;
 
 out_free:
-    umfpack_dl_free_numeric(&numeric);
-    umfpack_dl_free_symbolic(&symbolic);
     free(x);
     system_free(&s);
     return st;

@@ -3,8 +3,8 @@
  *
  * For interior vertex i with ring weights α_ij:
  *     u_i - Σ_{j interior} α_ij u_j = Σ_{j boundary} α_ij u_j     (and v)
- * assembled over interior vertices only, factorized once (UMFPACK) and
- * solved for both coordinates.
+ * assembled over interior vertices only, factorized once (KLU for small
+ * systems, UMFPACK for large ones) and solved for both coordinates.
  */
 #ifndef AP_SOLVE_H
 #define AP_SOLVE_H
@@ -18,7 +18,9 @@
 enum ap_status ap_solve_interior(const struct ap_topology *t, const double *alpha, double *uv,
                                  double *residual, struct ap_error *err);
 
-/* The solver's name for the report, e.g. "UMFPACK 5.7.9". Static string. */
-const char *ap_solver_name(void);
+/* The name of the solver ap_solve_interior() uses for a system of
+ * n_interior unknowns (KLU for small systems, UMFPACK above), e.g.
+ * "UMFPACK 5.7.9 (AMD ordering)". Static string. */
+const char *ap_solver_name(int n_interior);
 
 #endif

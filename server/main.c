@@ -20,6 +20,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "api/process_tuning.h"
 #include "server/blas.h"
 #include "server/config.h"
 #include "server/http.h"
@@ -87,6 +88,7 @@ int main(int argc, char **argv)
 {
     static struct srv_server s;
     char err[300], url[128];
+    api_tune_process_memory(argv); /* before OpenBLAS or any worker thread runs */
     setvbuf(stderr, NULL, _IOLBF, 0);
     srv_config_defaults(&s.cfg);
     switch (srv_config_load(&s.cfg, argc, argv, err, sizeof err)) {

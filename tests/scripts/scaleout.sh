@@ -116,7 +116,7 @@ cleanup() {
             tail -n 8 "$f"
         done
     fi
-    [ -n "${SCALEOUT_KEEP:-}" ] && echo "kept $TMP" || rm -rf "$TMP"
+    if [ -n "${SCALEOUT_KEEP:-}" ]; then echo "kept $TMP"; else rm -rf "$TMP"; fi
 }
 trap cleanup EXIT
 trap 'notok "interrupted"; finish' INT TERM
@@ -171,7 +171,7 @@ fi
 changed=$(diff "$CONF_SRC" "$CONF" | grep -c '^>')
 expect=$NREP
 [ "$NETNS" -eq 0 ] && expect=$((NREP + 1))
-check $([ "$changed" -eq "$expect" ]; echo $?) \
+check "$([ "$changed" -eq "$expect" ]; echo $?)" \
     "nginx.conf adapted in $changed line(s): the upstream server addresses$([ "$NETNS" -eq 0 ] && echo ' and the listen port')"
 
 NGOPTS=(-p "$TMP/nginx/" -c "$CONF" -e "$TMP/nginx/error.log" -g "daemon off; pid $TMP/nginx/nginx.pid;")
@@ -239,15 +239,15 @@ for i in $(seq 1 "$OVERLOAD"); do
     *) oother=$((oother + 1)) ;;
     esac
 done
-check $([ "$o503" -gt 0 ] && [ "$oother" -eq 0 ] && [ "$ra" -eq "$o503" ] && [ "$o200" -gt 0 ]; echo $?) \
+check "$([ "$o503" -gt 0 ] && [ "$oother" -eq 0 ] && [ "$ra" -eq "$o503" ] && [ "$o200" -gt 0 ]; echo $?)" \
     "all full: $o200 x 200, $o503 x 503 + Retry-After + problem+json ($ra), $oother other, in $OVER_SECS s"
-check $([ "$fromd" -gt 0 ]; echo $?) \
+check "$([ "$fromd" -gt 0 ]; echo $?)" \
     "a daemon's own 503 reaches the client through nginx ($fromd of $o503; the rest are nginx's, once it had marked every replica failed)"
 # nginx leaves a failed replica out for fail_timeout (5 s); then all serve again.
 sleep 5.5
 s=$(curl -s -o /dev/null -w '%{http_code}' --max-time 60 -H 'Content-Type: model/obj' \
     --data-binary @"$MESH" "$URL/v1/parameterize")
-check $([ "$s" = 200 ]; echo $?) "after the overload the service answers 200 again"
+check "$([ "$s" = 200 ]; echo $?)" "after the overload the service answers 200 again"
 base=()
 for i in $(seq 1 $NREP); do
     base[$i]=$(count_log "$TMP/r$i.log" 200)
@@ -295,22 +295,22 @@ fi
 # The drain as the replica logged it: from "draining" to "stopped".
 t1=$(sed -n 's/^\([0-9T:.-]*Z\) .*draining.*/\1/p' "$TMP/r$STOP.log" | head -n 1)
 t2=$(sed -n 's/^\([0-9T:.-]*Z\) .*stopped.*/\1/p' "$TMP/r$STOP.log" | tail -n 1)
-DRAIN_SECS=?
+DRAIN_SECS="?"
 [ -n "$t1" ] && [ -n "$t2" ] && DRAIN_SECS=$(awk -v a="$(date -d "$t1" +%s.%N)" -v b="$(date -d "$t2" +%s.%N)" \
     'BEGIN { printf "%.2f", b - a }')
-check $([ -n "$stopped_at" ] && [ "${busy:-0}" -ge 1 ]; echo $?) \
+check "$([ -n "$stopped_at" ] && [ "${busy:-0}" -ge 1 ]; echo $?)" \
     "SIGTERM to replica $STOP after $stopped_at answers, with ${busy:-0} worker(s) busy"
-check $([ "$rc" = 0 ]; echo $?) "replica $STOP drained and exited 0 (status ${rc:-none}; drain took $DRAIN_SECS s)"
+check "$([ "$rc" = 0 ]; echo $?)" "replica $STOP drained and exited 0 (status ${rc:-none}; drain took $DRAIN_SECS s)"
 unset 'PIDS[$STOP]'
 
 got=$(find "$TMP/out" -name '*.status' | wc -l)
 n200=$(cat "$TMP"/out/*.status 2>/dev/null | awk '$1 == 200' | wc -l)
 others=$(cat "$TMP"/out/*.status 2>/dev/null | awk '$1 != 200 { print $1 }' | sort | uniq -c | tr -s ' \n' ' ')
 lat=$(cat "$TMP"/out/*.status | sort -k2 -n | awk '{ a[NR] = $2 } END { printf "median %.3f s, max %.3f s", a[int((NR + 1) / 2)], a[NR] }')
-check $([ "$got" -eq "$REQUESTS" ] && [ "$n200" -eq "$REQUESTS" ]; echo $?) \
+check "$([ "$got" -eq "$REQUESTS" ] && [ "$n200" -eq "$REQUESTS" ]; echo $?)" \
     "all $REQUESTS requests answered 200 ($n200 of $got${others:+; others:$others}) in $LOAD_SECS s ($lat)"
 s200=$(cat "$TMP"/slow/*.status 2>/dev/null | awk '$1 == 200' | wc -l)
-check $([ "$s200" -eq 6 ]; echo $?) "the 6 heavy requests sent around the SIGTERM answered 200 ($s200)"
+check "$([ "$s200" -eq 6 ]; echo $?)" "the 6 heavy requests sent around the SIGTERM answered 200 ($s200)"
 
 # Each body is a result document; all are the same up to timing_ms.
 bad=0
@@ -322,8 +322,8 @@ for f in "$TMP"/out/*.body; do
     [ -z "$first" ] && first=$norm
     [ "$norm" = "$first" ] && same=$((same + 1))
 done
-check $([ "$bad" -eq 0 ]; echo $?) "every response is a JSON document with \"uv\" ($bad without)"
-check $([ "$same" -eq "$REQUESTS" ]; echo $?) \
+check "$([ "$bad" -eq 0 ]; echo $?)" "every response is a JSON document with \"uv\" ($bad without)"
+check "$([ "$same" -eq "$REQUESTS" ]; echo $?)" \
     "all $REQUESTS documents are identical apart from timing_ms ($same match the first)"
 
 # Per replica: its own request log lines on stderr (one per request).
@@ -332,18 +332,17 @@ counts=""
 every=0
 for i in $(seq 1 $NREP); do
     c=$(($(count_log "$TMP/r$i.log" 200) - ${base[$i]}))
-    c503=$(count_log "$TMP/r$i.log" 503)
     counts="$counts r$i=$c"
     total=$((total + c))
     [ "$c" -gt 0 ] || every=1
 done
 check $every "every replica served some in phase 2:$counts"
-check $([ "$total" -eq $((REQUESTS + 6)) ]; echo $?) \
+check "$([ "$total" -eq $((REQUESTS + 6)) ]; echo $?)" \
     "the replicas' 200s add up to the client's ($total = $REQUESTS + 6)"
 drain=$(sed -n 's/.*draining \([0-9]*\) request.*/\1/p' "$TMP/r$STOP.log" | head -n 1)
 after=$(awk '/draining/ { d = 1; next } d && /POST \/v1\/parameterize[^ ]* 200 |"status":200/ { n++ } END { print n + 0 }' \
     "$TMP/r$STOP.log")
-check $([ "$after" -ge 1 ]; echo $?) \
+check "$([ "$after" -ge 1 ]; echo $?)" \
     "replica $STOP answered $after request(s) 200 after SIGTERM (it reported ${drain:-?} in hand)"
 ng=$(awk '/POST \/v1\/parameterize/ && / 200 / { sub(/.*upstream=/, ""); sub(/ upstream_status=.*/, ""); sub(/.*, /, ""); print }' \
     "$TMP/nginx/access.log" | sort | uniq -c | awk '{ printf " %s:%s", $2, $1 }')

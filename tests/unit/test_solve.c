@@ -232,11 +232,13 @@ static void fixture_free(struct fixture *fx)
     grid_topology_free(&fx->t);
 }
 
-static void test_linear_reproduction(void)
+/* Mean-value weights reproduce linear functions, so with the boundary at its
+ * own positions the solve must give back every interior vertex. */
+static void check_linear_reproduction(int nx, int ny, double jitter)
 {
     struct fixture fx;
-    fixture_make(&fx, 13, 9, 0.6);
-    CHECK(fx.t.n_interior == 11 * 7, "n_interior %d", fx.t.n_interior);
+    fixture_make(&fx, nx, ny, jitter);
+    CHECK(fx.t.n_interior == (nx - 2) * (ny - 2), "n_interior %d", fx.t.n_interior);
     double res = -1.0;
     struct ap_error err = {0};
     enum ap_status st = ap_solve_interior(&fx.t, fx.alpha, fx.uv, &res, &err);
@@ -246,9 +248,23 @@ static void test_linear_reproduction(void)
         worst = fmax(worst, fabs(fx.uv[2 * v] - fx.xyz[3 * v]));
         worst = fmax(worst, fabs(fx.uv[2 * v + 1] - fx.xyz[3 * v + 1]));
     }
-    CHECK(worst < 1e-10, "interior not reproduced: max error %g", worst);
+    CHECK(worst < 1e-10, "interior not reproduced (%s): max error %g",
+          ap_solver_name(fx.t.n_interior), worst);
     CHECK(res >= 0.0 && res < 1e-12, "residual %g", res);
     fixture_free(&fx);
+}
+
+static void test_linear_reproduction(void)
+{
+    check_linear_reproduction(13, 9, 0.6);
+}
+
+/* Above the size where the solve switches from KLU to UMFPACK. A smaller
+ * jitter: among 17k vertices, +-0.3 h can push one across a diagonal, and
+ * the fixture's mean-value weights assume unflipped triangles. */
+static void test_linear_reproduction_large(void)
+{
+    check_linear_reproduction(140, 130, 0.3);
 }
 
 static void test_boundary_untouched(void)
@@ -378,8 +394,9 @@ static void test_no_interior(void)
 
 static void test_solver_name(void)
 {
-    const char *n = ap_solver_name();
-    CHECK(n && strncmp(n, "UMFPACK ", 8) == 0, "name %s", n ? n : "(null)");
+    const char *small = ap_solver_name(100), *large = ap_solver_name(100000);
+    CHECK(small && strncmp(small, "KLU ", 4) == 0, "name %s", small ? small : "(null)");
+    CHECK(large && strncmp(large, "UMFPACK ", 8) == 0, "name %s", large ? large : "(null)");
 }
 
 int main(int argc, char **argv)
@@ -387,12 +404,13 @@ int main(int argc, char **argv)
     static const struct test_case cases[] = {
         {"mean-value weights reproduce a linear function (boundary at its positions)",
          test_linear_reproduction},
+        {"the same above the KLU/UMFPACK switch (17k unknowns)", test_linear_reproduction_large},
         {"boundary UVs are left as given", test_boundary_untouched},
         {"uniform weights: small residual, interior inside the square", test_uniform_weights},
         {"a singular system is AP_ESOLVE with detail, uv untouched", test_singular_is_esolve},
         {"a non-finite weight is AP_ESOLVE naming the vertex", test_nonfinite_weight_is_esolve},
         {"no interior vertex: nothing to solve", test_no_interior},
-        {"solver name names UMFPACK", test_solver_name},
+        {"small systems name KLU, large ones UMFPACK", test_solver_name},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }
