@@ -29,8 +29,8 @@ void api_tune_process_memory(char **argv)
         int n = snprintf(value, sizeof value,
                          "%s%sglibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=%ld:"
                          "glibc.malloc.trim_threshold=%ld:glibc.malloc.top_pad=%ld",
-                         old ? old : "", old && *old ? ":" : "", MMAP_THRESHOLD,
-                         TRIM_THRESHOLD, TOP_PAD);
+                         old ? old : "", old && *old ? ":" : "", MMAP_THRESHOLD, TRIM_THRESHOLD,
+                         TOP_PAD);
         if (n > 0 && (size_t)n < sizeof value && setenv("GLIBC_TUNABLES", value, 1) == 0)
             execv("/proc/self/exe", argv); /* returns only on failure */
     }

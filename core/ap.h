@@ -53,13 +53,13 @@ const char *ap_strerror(enum ap_status st);
  * words naming the element (which face, which edge, what was expected). */
 struct ap_error {
     enum ap_status status;
-    long element;               /* face, vertex or corner id; -1 if none */
+    long element; /* face, vertex or corner id; -1 if none */
     char detail[256];
 };
 
 /* Sets err (if non-NULL) and returns st. printf-style detail. */
-enum ap_status ap_error_set(struct ap_error *err, enum ap_status st, long element,
-                            const char *fmt, ...)
+enum ap_status ap_error_set(struct ap_error *err, enum ap_status st, long element, const char *fmt,
+                            ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
 #endif
@@ -74,12 +74,12 @@ struct ap_mesh {
 };
 
 enum ap_scheme {
-    AP_SCHEME_CLAMPED = 0,      /* [G §3.2], the default */
-    AP_SCHEME_ANISOTROPIC,      /* [G §3.1], unclamped: may lose positivity */
-    AP_SCHEME_CONSERVATIVE,     /* [G §3.2], split-corner stretch terms only */
-    AP_SCHEME_FLOATER,          /* [G eq. 3], the paper's weighted Floater */
-    AP_SCHEME_FLOATER1997,      /* [F97], average of barycentric coordinates */
-    AP_SCHEME_UNIFORM,          /* [G §2.3] example, the umbrella */
+    AP_SCHEME_CLAMPED = 0,  /* [G §3.2], the default */
+    AP_SCHEME_ANISOTROPIC,  /* [G §3.1], unclamped: may lose positivity */
+    AP_SCHEME_CONSERVATIVE, /* [G §3.2], split-corner stretch terms only */
+    AP_SCHEME_FLOATER,      /* [G eq. 3], the paper's weighted Floater */
+    AP_SCHEME_FLOATER1997,  /* [F97], average of barycentric coordinates */
+    AP_SCHEME_UNIFORM,      /* [G §2.3] example, the umbrella */
     AP_SCHEME_COUNT
 };
 
@@ -93,12 +93,12 @@ bool ap_scheme_is_anisotropic(enum ap_scheme s);
 
 struct ap_options {
     enum ap_scheme scheme;
-    double beta;                /* >= 0 */
-    double clamp_factor;        /* kappa in (0, 1] */
-    const double *directions;   /* 3*nf doubles, one vector per face, or NULL */
+    double beta;              /* >= 0 */
+    double clamp_factor;      /* kappa in (0, 1] */
+    const double *directions; /* 3*nf doubles, one vector per face, or NULL */
     bool has_corners;
-    int corners[4];             /* boundary vertex ids in loop order */
-    int grid_rows, grid_cols;   /* remeshed grid size; 0 = no grid */
+    int corners[4];           /* boundary vertex ids in loop order */
+    int grid_rows, grid_cols; /* remeshed grid size; 0 = no grid */
 };
 
 /* Fills o with the defaults: clamped, beta 0, kappa 0.9, no field, default
@@ -108,43 +108,43 @@ void ap_options_init(struct ap_options *o);
 /* Summary of a set of per-vertex values over the finite ones. */
 #define AP_HIST_BINS_MAX 32
 struct ap_stats {
-    int count;                  /* finite values summarized */
-    double min, median, mean, max;  /* NaN when count == 0 */
-    int unbounded;              /* +inf values */
-    int clamped;                /* vertices whose beta_eff < beta (clamped scheme) */
-    int nbins;                  /* log-spaced histogram of the finite values */
+    int count;                     /* finite values summarized */
+    double min, median, mean, max; /* NaN when count == 0 */
+    int unbounded;                 /* +inf values */
+    int clamped;                   /* vertices whose beta_eff < beta (clamped scheme) */
+    int nbins;                     /* log-spaced histogram of the finite values */
     double bin_upper[AP_HIST_BINS_MAX];
     int bin_count[AP_HIST_BINS_MAX];
 };
 
 struct ap_validity {
-    int flipped;                /* UV signed area < -tau, tau = 1e-10/F */
-    int degenerate;             /* |UV area| <= tau, ears excluded */
-    int ears;                   /* faces whose 3 vertices lie on one side */
-    int *ear_faces;             /* ears ids, ascending */
-    double min_signed_area;     /* over non-ear faces (true area, not 2x) */
-    int outside;                /* vertices outside [0,1]^2 by > 1e-9 */
+    int flipped;            /* UV signed area < -tau, tau = 1e-10/F */
+    int degenerate;         /* |UV area| <= tau, ears excluded */
+    int ears;               /* faces whose 3 vertices lie on one side */
+    int *ear_faces;         /* ears ids, ascending */
+    double min_signed_area; /* over non-ear faces (true area, not 2x) */
+    int outside;            /* vertices outside [0,1]^2 by > 1e-9 */
 };
 
 struct ap_distortion {
-    double stretch_l2;          /* Sander et al. 2001, area-normalized */
+    double stretch_l2; /* Sander et al. 2001, area-normalized */
     double stretch_linf;
-    double angle_mean;          /* |UV angle - 3D angle| per corner, degrees */
+    double angle_mean; /* |UV angle - 3D angle| per corner, degrees */
     double angle_max;
-    double area_max;            /* max over faces of max(r, 1/r), r = area ratio */
-    double along_field;         /* mean |dU/dh| for unit h, scale-normalized;
+    double area_max;    /* max over faces of max(r, 1/r), r = area ratio */
+    double along_field; /* mean |dU/dh| for unit h, scale-normalized;
                                    NaN when there is no field */
 };
 
 struct ap_grid {
     int rows, cols;
-    double *points;             /* 3*rows*cols, row-major (row j, column i) */
-    int *face;                  /* rows*cols, the UV face each sample fell in */
-    double *bary;               /* 3*rows*cols, barycentric coordinates in face */
+    double *points; /* 3*rows*cols, row-major (row j, column i) */
+    int *face;      /* rows*cols, the UV face each sample fell in */
+    double *bary;   /* 3*rows*cols, barycentric coordinates in face */
 };
 
 struct ap_timing {
-    double validate, weights, solve, remesh, total;  /* milliseconds */
+    double validate, weights, solve, remesh, total; /* milliseconds */
 };
 
 struct ap_result {
@@ -152,16 +152,16 @@ struct ap_result {
     double beta, clamp_factor;
     int nv, nf, n_interior, n_boundary;
     int corners[4];
-    double *uv;                 /* 2*nv, in input vertex order */
-    double *beta_max;           /* nv; NaN for boundary vertices, +inf unbounded */
-    double *beta_eff;           /* nv; NaN for boundary vertices */
+    double *uv;       /* 2*nv, in input vertex order */
+    double *beta_max; /* nv; NaN for boundary vertices, +inf unbounded */
+    double *beta_eff; /* nv; NaN for boundary vertices */
     struct ap_stats beta_max_stats, beta_eff_stats;
-    int negative_weights;       /* interior vertices with some alpha <= 0 */
+    int negative_weights; /* interior vertices with some alpha <= 0 */
     struct ap_validity validity;
     struct ap_distortion distortion;
-    const char *solver_name;    /* static string */
-    double residual;            /* relative residual ||Ax-b||/||b||, worst of u, v */
-    struct ap_grid grid;        /* rows == 0 when no grid was asked for */
+    const char *solver_name; /* static string */
+    double residual;         /* relative residual ||Ax-b||/||b||, worst of u, v */
+    struct ap_grid grid;     /* rows == 0 when no grid was asked for */
     struct ap_timing ms;
 };
 
@@ -171,6 +171,6 @@ struct ap_result {
 enum ap_status ap_parameterize(const struct ap_mesh *m, const struct ap_options *o,
                                struct ap_result *res, struct ap_error *err);
 
-void ap_result_free(struct ap_result *res);     /* NULL-safe, idempotent */
+void ap_result_free(struct ap_result *res); /* NULL-safe, idempotent */
 
 #endif

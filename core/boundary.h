@@ -23,8 +23,7 @@ enum { AP_SIDE_BOTTOM = 1, AP_SIDE_RIGHT = 2, AP_SIDE_TOP = 4, AP_SIDE_LEFT = 8 
  * boundary vertex, repeats, or is out of loop order, or when the loop has
  * fewer than 4 vertices. */
 enum ap_status ap_boundary_to_square(const struct ap_mesh *m, const struct ap_topology *t,
-                                     const int *corners, double *uv,
-                                     unsigned char *side_mask, int corners_used[4],
-                                     struct ap_error *err);
+                                     const int *corners, double *uv, unsigned char *side_mask,
+                                     int corners_used[4], struct ap_error *err);
 
 #endif

@@ -121,9 +121,8 @@ enum ap_status ap_parameterize(const struct ap_mesh *m, const struct ap_options 
     t1 = now_ms();
     res->ms.validate = t1 - t0;
 
-    st = ap_mesh_weights(m, &topo, o->directions,
-                         o->scheme, o->beta, o->clamp_factor, alpha, res->beta_max,
-                         res->beta_eff, &res->negative_weights, err);
+    st = ap_mesh_weights(m, &topo, o->directions, o->scheme, o->beta, o->clamp_factor, alpha,
+                         res->beta_max, res->beta_eff, &res->negative_weights, err);
     if (st != AP_OK)
         goto fail;
     res->ms.weights = now_ms() - t1;

@@ -41,7 +41,7 @@ double ap_polar_map(int n, const double xc[3], const double *x_ring, double *xi,
         double a[3], b[3];
         sub3(x_ring + 3 * k, xc, a);
         sub3(x_ring + 3 * ((k + 1) % n), xc, b);
-        phi[k] = angle3(a, b);          /* θ_k for now; φ_k below */
+        phi[k] = angle3(a, b); /* θ_k for now; φ_k below */
         total += phi[k];
     }
     scale = two_pi / total;

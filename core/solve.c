@@ -74,7 +74,9 @@
 #define UMFPACK_NAME                                                                               \
     "UMFPACK " STR(UMFPACK_MAIN_VERSION) "." STR(UMFPACK_SUB_VERSION) "." STR(                     \
         UMFPACK_SUBSUB_VERSION) " (AMD ordering)"
-#define KLU_NAME "KLU " STR(KLU_MAIN_VERSION) "." STR(KLU_SUB_VERSION) "." STR(KLU_SUBSUB_VERSION) " (AMD ordering)"
+#define KLU_NAME                                                                                   \
+    "KLU " STR(KLU_MAIN_VERSION) "." STR(KLU_SUB_VERSION) "." STR(                                 \
+        KLU_SUBSUB_VERSION) " (AMD ordering)"
 
 /* Below this many unknowns KLU is faster: UMFPACK's frontal machinery and
  * its workspace (page faults on fresh memory) cost more than they save on a
@@ -323,8 +325,8 @@ static enum ap_status solve_klu(const struct system *s, double *x, double *rcond
     enum ap_status st = AP_OK;
 
     klu_l_defaults(&common);
-    common.btf = 0;             /* one irreducible block: BTF is wasted work */
-    common.ordering = 0;        /* AMD; COLAMD fills 1.4-1.7x more here */
+    common.btf = 0;      /* one irreducible block: BTF is wasted work */
+    common.ordering = 0; /* AMD; COLAMD fills 1.4-1.7x more here */
     symbolic = klu_l_analyze(s->n, s->Ap, s->Aj, &common);
     if (symbolic)
         numeric = klu_l_factor(s->Ap, s->Aj, s->Ax, symbolic, &common);
@@ -337,8 +339,8 @@ static enum ap_status solve_klu(const struct system *s, double *x, double *rcond
     }
     memcpy(x, s->b, 2 * (size_t)s->n * sizeof *x);
     if (!klu_l_tsolve(symbolic, numeric, s->n, 2, x, &common)) {
-        st = ap_error_set(err, AP_ESOLVE, -1, "KLU solve failed: status %ld (%s)", (long)common.status,
-                          klu_meaning(common.status));
+        st = ap_error_set(err, AP_ESOLVE, -1, "KLU solve failed: status %ld (%s)",
+                          (long)common.status, klu_meaning(common.status));
         goto free_factors;
     }
     *rcond = klu_l_rcond(symbolic, numeric, &common) ? common.rcond : NAN;

@@ -49,8 +49,8 @@ const char *ap_strerror(enum ap_status st)
     return status_names[st].title;
 }
 
-enum ap_status ap_error_set(struct ap_error *err, enum ap_status st, long element,
-                            const char *fmt, ...)
+enum ap_status ap_error_set(struct ap_error *err, enum ap_status st, long element, const char *fmt,
+                            ...)
 {
     if (err) {
         va_list ap;
@@ -64,9 +64,9 @@ enum ap_status ap_error_set(struct ap_error *err, enum ap_status st, long elemen
 }
 
 static const char *const scheme_names[AP_SCHEME_COUNT] = {
-    [AP_SCHEME_CLAMPED] = "clamped",         [AP_SCHEME_ANISOTROPIC] = "anisotropic",
+    [AP_SCHEME_CLAMPED] = "clamped",           [AP_SCHEME_ANISOTROPIC] = "anisotropic",
     [AP_SCHEME_CONSERVATIVE] = "conservative", [AP_SCHEME_FLOATER] = "floater",
-    [AP_SCHEME_FLOATER1997] = "floater1997", [AP_SCHEME_UNIFORM] = "uniform",
+    [AP_SCHEME_FLOATER1997] = "floater1997",   [AP_SCHEME_UNIFORM] = "uniform",
 };
 
 const char *ap_scheme_name(enum ap_scheme s)

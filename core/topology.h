@@ -20,16 +20,16 @@ struct ap_topology {
      * its fan from the boundary edge where the interior is on the left of
      * (v̄ -> v_0), n = faces + 1 neighbours, ring_face[j] the face (v̄, v_k,
      * v_{k+1}) for k < n-1 and -1 for the last entry. */
-    int *ring_start;            /* nv + 1 */
-    int *ring_vert;             /* ring_start[nv] */
-    int *ring_face;             /* ring_start[nv] */
-    bool *is_boundary;          /* nv */
+    int *ring_start;   /* nv + 1 */
+    int *ring_vert;    /* ring_start[nv] */
+    int *ring_face;    /* ring_start[nv] */
+    bool *is_boundary; /* nv */
     int n_boundary;
-    int *loop;                  /* n_boundary ids, counter-clockwise */
+    int *loop; /* n_boundary ids, counter-clockwise */
     int n_interior;
-    int *interior_index;        /* nv: row of v in the linear system, or -1 */
-    int *interior_vertex;       /* n_interior: inverse of interior_index */
-    double scale;               /* bounding-box diagonal of the mesh */
+    int *interior_index;  /* nv: row of v in the linear system, or -1 */
+    int *interior_vertex; /* n_interior: inverse of interior_index */
+    double scale;         /* bounding-box diagonal of the mesh */
 };
 
 /* Checks, in this order: empty mesh, index range, non-finite coordinates,
@@ -42,6 +42,6 @@ struct ap_topology {
 enum ap_status ap_topology_build(const struct ap_mesh *m, struct ap_topology *t,
                                  struct ap_error *err);
 
-void ap_topology_free(struct ap_topology *t);   /* NULL-safe, idempotent */
+void ap_topology_free(struct ap_topology *t); /* NULL-safe, idempotent */
 
 #endif

@@ -69,8 +69,7 @@ static void add_stencil(const double *xi, int n, int k, int l, double w, double 
 
 /* The Δ² stencils of every k [G §2.2]: l(k) by the angle walk of [N], both
  * neighbouring stencils at weight 1/2 when the ray passes through a vertex. */
-static void floater_terms(const double *xi, const double *phi, int n, double *A_iso,
-                          double *mu97)
+static void floater_terms(const double *xi, const double *phi, int n, double *A_iso, double *mu97)
 {
     for (int k = 0; k < n; k++) {
         int i = 1;
@@ -94,7 +93,7 @@ static void floater_terms(const double *xi, const double *phi, int n, double *A_
 /* Does h split the corner of t_k at v̄? [G §3.2], [N] "conservative". */
 static bool splits_corner(const double h[2], const double xik[2], const double xik1[2])
 {
-    double hp[2] = {h[1], -h[0]};   /* h⊥ = (h², -h¹) */
+    double hp[2] = {h[1], -h[0]}; /* h⊥ = (h², -h¹) */
     double s1 = hp[0] * xik[0] + hp[1] * xik[1];
     double s2 = hp[0] * xik1[0] + hp[1] * xik1[1];
     double hn = hypot(h[0], h[1]);
@@ -118,7 +117,7 @@ static bool stretch_terms(const struct ap_ring *r, const double *xi, double *A_s
         double p[3][2] = {{0.0, 0.0}, {xi[2 * k], xi[2 * k + 1]}, {xi[2 * k1], xi[2 * k1 + 1]}};
 
         if (h3[0] == 0.0 && h3[1] == 0.0 && h3[2] == 0.0)
-            continue;   /* [N]: a zero vector means no stretch on this face */
+            continue; /* [N]: a zero vector means no stretch on this face */
         ap_direction_to_polar(r->xc, r->x + 3 * k, r->x + 3 * k1, h3, p[1], p[2], h);
         ap_directional_difference(p, h, d);
         A_st[k] -= d[1] * d[0];
@@ -158,9 +157,8 @@ static void normalize(const double *A, const double *B, double beta, int n, doub
         alpha[s] /= sum;
 }
 
-enum ap_status ap_ring_weights(const struct ap_ring *r, enum ap_scheme s, double beta,
-                               double kappa, struct ap_ring_work *w,
-                               struct ap_ring_weights *out)
+enum ap_status ap_ring_weights(const struct ap_ring *r, enum ap_scheme s, double beta, double kappa,
+                               struct ap_ring_work *w, struct ap_ring_weights *out)
 {
     int n = r->n;
     double *xi = w->buf, *phi = xi + 2 * n, *A_iso = phi + n, *mu97 = A_iso + n;
@@ -189,28 +187,28 @@ enum ap_status ap_ring_weights(const struct ap_ring *r, enum ap_scheme s, double
     out->beta_max = has_field ? beta_max_of(A_iso, A_st, n) : INFINITY;
 
     switch (s) {
-    case AP_SCHEME_UNIFORM:         /* [G §2.3] example: n f(v̄) = Σ f(v_i) */
+    case AP_SCHEME_UNIFORM: /* [G §2.3] example: n f(v̄) = Σ f(v_i) */
         for (int k = 0; k < n; k++)
             out->alpha[k] = 1.0 / n;
         out->beta_eff = 0.0;
         break;
-    case AP_SCHEME_FLOATER1997:     /* [F97]: α = (1/n) Σ_k μ^k */
+    case AP_SCHEME_FLOATER1997: /* [F97]: α = (1/n) Σ_k μ^k */
         normalize(mu97, NULL, 0.0, n, out->alpha);
         out->beta_eff = 0.0;
         break;
-    case AP_SCHEME_FLOATER:         /* [G eq. 3] */
+    case AP_SCHEME_FLOATER: /* [G eq. 3] */
         normalize(A_iso, NULL, 0.0, n, out->alpha);
         out->beta_eff = 0.0;
         break;
-    case AP_SCHEME_ANISOTROPIC:     /* [G §3.1]: A_iso + β A_stretch, unclamped */
+    case AP_SCHEME_ANISOTROPIC: /* [G §3.1]: A_iso + β A_stretch, unclamped */
         normalize(A_iso, A_st, beta, n, out->alpha);
         out->beta_eff = beta;
         break;
-    case AP_SCHEME_CLAMPED:         /* [G §3.2]: β_eff = min(β, κ β_max), [N] */
+    case AP_SCHEME_CLAMPED: /* [G §3.2]: β_eff = min(β, κ β_max), [N] */
         out->beta_eff = fmin(beta, kappa * out->beta_max);
         normalize(A_iso, A_st, out->beta_eff, n, out->alpha);
         break;
-    case AP_SCHEME_CONSERVATIVE:    /* [G §3.2]: split corners only, any β */
+    case AP_SCHEME_CONSERVATIVE: /* [G §3.2]: split corners only, any β */
         normalize(A_iso, A_cons, beta, n, out->alpha);
         out->beta_eff = beta;
         break;
@@ -222,8 +220,8 @@ enum ap_status ap_ring_weights(const struct ap_ring *r, enum ap_scheme s, double
 
 enum ap_status ap_mesh_weights(const struct ap_mesh *m, const struct ap_topology *t,
                                const double *directions, enum ap_scheme s, double beta,
-                               double kappa, double *alpha, double *beta_max,
-                               double *beta_eff, int *negative, struct ap_error *err)
+                               double kappa, double *alpha, double *beta_max, double *beta_eff,
+                               int *negative, struct ap_error *err)
 {
     int cap = 3, nneg = 0;
     double *x = NULL, *h = NULL;

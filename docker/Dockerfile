@@ -26,14 +26,16 @@ FROM debian:12-slim
 # Runtime libraries only (Debian 12 package names):
 #   libmicrohttpd12                          HTTP server (pulls libgnutls30)
 #   libcjson1                                JSON
-#   libumfpack5 libamd2 libsuitesparseconfig5 sparse LU (UMFPACK pulls libcholmod3 & co.)
+#   libumfpack5 libklu1 libbtf1 libamd2 libcolamd2 libsuitesparseconfig5
+#                                            sparse LU (UMFPACK pulls libcholmod3 & co.)
 #   libopenblas0-pthread                     BLAS/LAPACK behind UMFPACK (provides libblas.so.3)
 #   busybox                                  `busybox wget` for the HEALTHCHECK (0.8 MB; curl
 #                                            would bring libcurl and a dozen libraries)
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
         libmicrohttpd12 libcjson1 \
-        libumfpack5 libamd2 libsuitesparseconfig5 libopenblas0-pthread \
+        libumfpack5 libklu1 libbtf1 libamd2 libcolamd2 libsuitesparseconfig5 \
+        libopenblas0-pthread \
         busybox \
  && rm -rf /var/lib/apt/lists/* \
  && groupadd --gid 10001 anisoparam \

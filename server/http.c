@@ -659,7 +659,7 @@ bool srv_http_start(struct srv_server *s, char *url, size_t urllen, char *err, s
         snprintf(err, errlen, "--bind: '%s' is not an IPv4 or IPv6 address", s->cfg.bind);
         return false;
     }
-    s->listen_fd = -1;
+    s->quiesced = false;
     s->mhd = MHD_start_daemon(
         flags, (uint16_t)s->cfg.port, NULL, NULL, access_handler, s, MHD_OPTION_SOCK_ADDR, sa,
         MHD_OPTION_THREAD_POOL_SIZE, (unsigned)s->cfg.http_threads, MHD_OPTION_NOTIFY_COMPLETED,
@@ -680,8 +680,15 @@ bool srv_http_start(struct srv_server *s, char *url, size_t urllen, char *err, s
 void srv_http_quiesce(struct srv_server *s)
 {
     atomic_store(&s->draining, true);
-    if (s->mhd && s->listen_fd < 0)
-        s->listen_fd = (int)MHD_quiesce_daemon(s->mhd);
+    if (s->mhd && !s->quiesced) {
+        MHD_socket fd = MHD_quiesce_daemon(s->mhd);
+        s->quiesced = true;
+        /* Closed at once, so new connections are refused (a load balancer
+         * retries them elsewhere) instead of waiting in the backlog until
+         * the drain ends and then being reset. */
+        if (fd != MHD_INVALID_SOCKET)
+            close(fd);
+    }
 }
 
 void srv_http_stop(struct srv_server *s)
@@ -689,7 +696,4 @@ void srv_http_stop(struct srv_server *s)
     if (s->mhd)
         MHD_stop_daemon(s->mhd);
     s->mhd = NULL;
-    if (s->listen_fd >= 0)
-        close(s->listen_fd);
-    s->listen_fd = -1;
 }

@@ -20,7 +20,7 @@ struct srv_server {
     struct srv_metrics *metrics;
     struct srv_jobs *jobs;
     struct MHD_Daemon *mhd;
-    int listen_fd;               /* returned by quiesce; closed after stop */
+    bool quiesced;               /* MHD_quiesce_daemon done, listen socket closed */
     atomic_int in_flight;        /* requests received and not yet completed */
     atomic_int solves_in_flight; /* of which POST /v1/parameterize */
     atomic_bool draining;
