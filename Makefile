@@ -42,6 +42,8 @@ BENCH_BIN  = $(patsubst tests/bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
 DAEMON = $(if $(SERVER_SRC),$(BUILD)/anisoparamd)
 
 .PHONY: all run test check sanitize bench clean format layering tests-build
+# Keep the test and bench objects (intermediate files of the chained rules).
+.SECONDARY:
 all: $(BUILD)/anisoparam $(DAEMON)
 
 $(BUILD)/obj/%.o: %.c

@@ -166,21 +166,6 @@ static enum MHD_Result send_json_text(struct request *rq, struct MHD_Connection 
 /* ------------------------------------------------------------------ */
 /* GET routes */
 
-static void json_string(struct api_buf *b, const char *s)
-{
-    api_buf_puts(b, "\"");
-    for (; *s; s++) {
-        unsigned char ch = (unsigned char)*s;
-        if (ch == '"' || ch == '\\')
-            api_buf_printf(b, "\\%c", ch);
-        else if (ch < 0x20)
-            api_buf_printf(b, "\\u%04x", ch);
-        else
-            api_buf_append(b, s, 1);
-    }
-    api_buf_puts(b, "\"");
-}
-
 static enum MHD_Result get_route(struct request *rq, struct MHD_Connection *conn)
 {
     struct srv_server *s = rq->srv;
@@ -215,14 +200,14 @@ static enum MHD_Result get_route(struct request *rq, struct MHD_Connection *conn
     }
     case SRV_ROUTE_VERSION:
         api_buf_puts(&b, "{\"name\":\"anisoparam\",\"version\":");
-        json_string(&b, AP_VERSION);
+        api_buf_json_string(&b, AP_VERSION);
         api_buf_puts(&b, ",\"api\":\"v1\",\"libmicrohttpd\":");
-        json_string(&b, MHD_get_version());
+        api_buf_json_string(&b, MHD_get_version());
         api_buf_puts(&b, ",\"schemes\":[");
         for (int i = 0; i < AP_SCHEME_COUNT; i++) {
             if (i)
                 api_buf_puts(&b, ",");
-            json_string(&b, ap_scheme_name((enum ap_scheme)i));
+            api_buf_json_string(&b, ap_scheme_name((enum ap_scheme)i));
         }
         api_buf_printf(&b,
                        "],\"workers\":%d,\"queue\":%d,\"max_body\":%zu,"

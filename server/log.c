@@ -28,20 +28,6 @@ static void timestamp(char *out, size_t n)
     snprintf(out + k, n - k, ".%03ldZ", ts.tv_nsec / 1000000);
 }
 
-/* JSON string body: escapes quotes, backslashes and control bytes. */
-static void json_escaped(struct api_buf *b, const char *s)
-{
-    for (; *s; s++) {
-        unsigned char ch = (unsigned char)*s;
-        if (ch == '"' || ch == '\\')
-            api_buf_printf(b, "\\%c", ch);
-        else if (ch < 0x20)
-            api_buf_printf(b, "\\u%04x", ch);
-        else
-            api_buf_append(b, s, 1);
-    }
-}
-
 /* Text form: control bytes and spaces in a path would break the line's
  * fields, so they print as %XX. */
 static void text_escaped(struct api_buf *b, const char *s)
@@ -71,11 +57,11 @@ void srv_log_request(const char *method, const char *path, int status, size_t by
     timestamp(ts, sizeof ts);
     api_buf_init(&b);
     if (log_format == SRV_LOG_JSON) {
-        api_buf_printf(&b, "{\"time\":\"%s\",\"method\":\"", ts);
-        json_escaped(&b, method);
-        api_buf_puts(&b, "\",\"path\":\"");
-        json_escaped(&b, path);
-        api_buf_printf(&b, "\",\"status\":%d,\"bytes\":%zu,\"ms\":%.3f", status, bytes, ms);
+        api_buf_printf(&b, "{\"time\":\"%s\",\"method\":", ts);
+        api_buf_json_string(&b, method);
+        api_buf_puts(&b, ",\"path\":");
+        api_buf_json_string(&b, path);
+        api_buf_printf(&b, ",\"status\":%d,\"bytes\":%zu,\"ms\":%.3f", status, bytes, ms);
         if (nv >= 0)
             api_buf_printf(&b, ",\"vertices\":%ld", nv);
         api_buf_puts(&b, "}");
@@ -100,9 +86,9 @@ void srv_log_event(const char *msg)
     timestamp(ts, sizeof ts);
     api_buf_init(&b);
     if (log_format == SRV_LOG_JSON) {
-        api_buf_printf(&b, "{\"time\":\"%s\",\"event\":\"", ts);
-        json_escaped(&b, msg);
-        api_buf_puts(&b, "\"}");
+        api_buf_printf(&b, "{\"time\":\"%s\",\"event\":", ts);
+        api_buf_json_string(&b, msg);
+        api_buf_puts(&b, "}");
     } else {
         api_buf_printf(&b, "%s anisoparamd: %s", ts, msg);
     }
