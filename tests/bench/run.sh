@@ -17,7 +17,8 @@
 #
 # Environment: BUILD (build), AP_MESHES (../shared/meshes), BENCH_SIZES
 # ("10000 100000 1000000"), BENCH_RUNS (5), BENCH_RUNS_LARGE (3, for
-# >= 500k vertices), BENCH_BETA_FACTOR (10), BENCH_WRK_SECONDS (10),
+# >= 500k vertices), BENCH_HTTP_RUNS (7, the 100k requests and CLI runs,
+# interleaved), BENCH_BETA_FACTOR (10), BENCH_WRK_SECONDS (10),
 # BENCH_WRK_THREADS (2).
 
 BUILD=${BUILD:-build}
@@ -26,6 +27,7 @@ MESHES=${AP_MESHES:-$root/../shared/meshes}
 SIZES=${BENCH_SIZES:-"10000 100000 1000000"}
 RUNS=${BENCH_RUNS:-5}
 RUNS_LARGE=${BENCH_RUNS_LARGE:-3}
+HTTP_RUNS=${BENCH_HTTP_RUNS:-7}
 BETA_FACTOR=${BENCH_BETA_FACTOR:-10}
 WRK_SECONDS=${BENCH_WRK_SECONDS:-10}
 WRK_THREADS=${BENCH_WRK_THREADS:-2}
@@ -79,11 +81,11 @@ calc() {
 }
 # verdict VALUE LIMIT -> PASS if VALUE <= LIMIT, MISS otherwise (or no data).
 verdict() {
-    case "$1$2" in *NA*|"") echo "MISS (no data)"; return ;; esac
+    case "$1$2" in *NA*|"") echo "NO DATA (not run or failed)"; return ;; esac
     awk "BEGIN { print (($1) <= ($2)) ? \"PASS\" : \"MISS\" }"
 }
 verdict_ge() {
-    case "$1$2" in *NA*|"") echo "MISS (no data)"; return ;; esac
+    case "$1$2" in *NA*|"") echo "NO DATA (not run or failed)"; return ;; esac
     awk "BEGIN { print (($1) >= ($2)) ? \"PASS\" : \"MISS\" }"
 }
 
@@ -277,7 +279,7 @@ $(field write "$line") + $(field timeout "$line")")
         [ -f "$tmp/$big.beta" ] && bbeta=$(cat "$tmp/$big.beta")
         rm -f "$tmp/raw_http" "$tmp/raw_cli" "$tmp/mp_http" "$tmp/mp_cli"
         i=0
-        while [ $i -lt "$RUNS" ]; do
+        while [ $i -lt "$HTTP_RUNS" ]; do
             # raw OBJ body, query parameters: no field, so the CLI runs without one too
             code=$("$PEAK" "$tmp/rep" curl -s -o "$tmp/big.json" -w '%{http_code}' -H 'Expect:' \
                 -H 'Content-Type: model/obj' --data-binary @"$tmp/$big.obj" \
@@ -310,10 +312,11 @@ $(field write "$line") + $(field timeout "$line")")
         for v in raw_http raw_cli mp_http mp_cli; do
             [ -f "$tmp/$v" ] && eval "$v=\$(median <\"\$tmp/\$v\")"
         done
-        printf '  100k raw OBJ, grid %s:          HTTP %s ms, CLI %s ms (medians of %s)\n' \
-            "$GRID" "$raw_http" "$raw_cli" "$RUNS"
-        printf '  100k multipart + field, beta %s: HTTP %s ms, CLI %s ms\n' \
-            "$bbeta" "$mp_http" "$mp_cli"
+        fastest() { if [ -f "$tmp/$1" ]; then sort -g "$tmp/$1" | head -1; else echo NA; fi; }
+        printf '  100k raw OBJ, grid %s: HTTP %s ms, CLI %s ms (medians of %s; fastest %s / %s)\n' \
+            "$GRID" "$raw_http" "$raw_cli" "$HTTP_RUNS" "$(fastest raw_http)" "$(fastest raw_cli)"
+        printf '  100k multipart + field, beta %s: HTTP %s ms, CLI %s ms (fastest %s / %s)\n' \
+            "$bbeta" "$mp_http" "$mp_cli" "$(fastest mp_http)" "$(fastest mp_cli)"
     fi
     kill -TERM "$daemon_pid" 2>/dev/null
     wait "$daemon_pid"
