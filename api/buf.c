@@ -44,6 +44,10 @@ static bool reserve(struct api_buf *b, size_t n)
 {
     if (b->failed)
         return false;
+    if (n > SIZE_MAX / 2 - b->len) { /* len + n + 1 would overflow or cannot double */
+        b->failed = true;
+        return false;
+    }
     if (b->len + n + 1 <= b->cap)
         return true;
     size_t cap = b->cap ? b->cap : 256;

@@ -26,6 +26,10 @@ enum api_mesh_format { API_FORMAT_UNKNOWN = 0, API_FORMAT_OBJ, API_FORMAT_OFF, A
 /* Recognises a mesh by content: JSON ('{' first), OFF ("OFF" header) or OBJ. */
 enum api_mesh_format api_mesh_sniff(const char *text, size_t len);
 
+/* Every reader below: on success *out owns new arrays (api_mesh_free); on
+ * failure err names the line, field or element and *out is untouched, with
+ * nothing to free. */
+
 /* OBJ: "v x y z" and "f a b c" lines (a/b/c forms, negative relative ids and
  * polygons fan-triangulated accepted), comments and other records ignored.
  * Face ids are checked against the vertex count here only for syntax
@@ -43,8 +47,9 @@ bool api_mesh_from_cjson(const struct cJSON *obj, const char *field, struct api_
 bool api_mesh_read_any(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
 
 /* Directions: one "x y z" line per face, or a JSON array of [x,y,z]. Must
- * hold exactly nf vectors (API_CODE_DIRECTIONS_COUNT otherwise). *out is a
- * new array of 3*nf doubles. */
+ * hold exactly nf vectors (API_CODE_DIRECTIONS_COUNT otherwise). On success
+ * *out is a new array of 3*nf doubles the caller frees; on failure nothing
+ * is allocated. */
 bool api_directions_read(const char *text, size_t len, int nf, double **out, struct api_error *err);
 
 /* The same from a parsed cJSON array of [x,y,z]; field names it in errors. */
@@ -59,7 +64,8 @@ void api_obj_write_uv(const struct ap_mesh *m, const double *uv, struct api_buf 
 void api_obj_write_grid(const struct ap_grid *g, struct api_buf *out);
 
 /* Reads a whole file (or stdin for "-") into a NUL-terminated buffer. This
- * is the one I/O helper of api/, used by the CLI only. */
+ * is the one I/O helper of api/, used by the CLI only. On success *data is
+ * a new buffer the caller frees; on failure nothing is allocated. */
 bool api_read_file(const char *path, char **data, size_t *len, struct api_error *err);
 
 #endif

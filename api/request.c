@@ -15,7 +15,6 @@
 #include "api/request.h"
 
 #include <cjson/cJSON.h>
-#include <errno.h>
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
@@ -37,13 +36,13 @@ void api_request_free(struct api_request *r)
     api_request_init(r);
 }
 
-/* A whole-string double; false on trailing bytes or overflow to inf. */
+/* A whole-string double; false on trailing bytes (an overflow to inf is the
+ * caller's range check). */
 static bool parse_double(const char *s, double *out)
 {
     char *end;
     if (!s || !*s)
         return false;
-    errno = 0;
     double x = strtod(s, &end);
     if (end == s || *end != '\0')
         return false;
@@ -159,10 +158,17 @@ bool api_request_set_param(struct api_request *r, const char *name, const char *
             return api_fail(err, API_CODE_BAD_PARAMETER, "per_vertex must be 1, true, 0 or false");
         return true;
     }
+    /* The name comes from the client: echo printable ASCII only, so the
+     * detail stays one line of valid UTF-8 in every error document. */
+    char shown[65];
+    size_t n = 0;
+    for (; name[n] && n < sizeof shown - 1; n++)
+        shown[n] = name[n] >= 0x20 && name[n] < 0x7f ? name[n] : '?';
+    shown[n] = '\0';
     return api_fail(err, API_CODE_BAD_PARAMETER,
-                    "unknown parameter \"%.64s\" (expected scheme, beta, clamp_factor, corners, "
+                    "unknown parameter \"%s\" (expected scheme, beta, clamp_factor, corners, "
                     "grid or per_vertex)",
-                    name);
+                    shown);
 }
 
 /* JSON fields: each wrong type names the field and what was expected. */

@@ -2,9 +2,24 @@
  * parameterize.c -- the pipeline behind ap_parameterize(): validate, place
  * the boundary on the square, compute the weights, solve once, then measure
  * validity and distortion and remesh.
+ *
+ * [G]   I. Guskov, "An anisotropic mesh parameterization scheme".
+ * [F97] M. S. Floater, CAGD 14 (1997).
+ * [N]   shared/PAPER-NOTES.md.
+ *
+ * stage          file             [G]/[N]
+ * validate       topology.c       [N] "Orientation", "Boundary loop"
+ * boundary       boundary.c       [N] "Corners", [F97] §5
+ * weights α      weights.c        [G §2.2-3.2], [N]
+ * solve          solve.c          [G §2]: u_i = Σ_j α_ij u_j
+ * validity       validity.c       [N] "Validity", "Ears"
+ * distortion     distortion.c     Sander et al. 2001
+ * β statistics   stats.c          [N] "The scale of β"
+ * grid           remesh.c         [N] "Remeshed grid"
  */
 #include "core/ap.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -42,6 +57,9 @@ static enum ap_status check_options(const struct ap_mesh *m, const struct ap_opt
         return ap_error_set(err, AP_EINVAL, -1,
                             "grid: needs at least 2 rows and 2 columns, got %dx%d", o->grid_rows,
                             o->grid_cols);
+    if ((long long)o->grid_rows * o->grid_cols > INT_MAX) /* [remesh.c]: int sample ids */
+        return ap_error_set(err, AP_ELIMIT, -1, "grid: %dx%d is more than %d samples", o->grid_rows,
+                            o->grid_cols, INT_MAX);
     if (o->directions) {
         for (int f = 0; f < m->nf; f++) {
             const double *h = o->directions + 3 * (size_t)f;
@@ -84,6 +102,8 @@ enum ap_status ap_parameterize(const struct ap_mesh *m, const struct ap_options 
     double t0 = now_ms(), t1;
     enum ap_status st;
 
+    if (!res)
+        return ap_error_set(err, AP_EINVAL, -1, "no result to fill");
     memset(res, 0, sizeof *res);
     memset(&topo, 0, sizeof topo);
     if (err) {
@@ -91,6 +111,8 @@ enum ap_status ap_parameterize(const struct ap_mesh *m, const struct ap_options 
         err->element = -1;
         err->detail[0] = '\0';
     }
+    if (!m || !o)
+        return ap_error_set(err, AP_EINVAL, -1, "no %s", !m ? "mesh" : "options");
     st = check_options(m, o, err);
     if (st != AP_OK)
         return st;

@@ -22,6 +22,7 @@
  */
 #include "core/remesh.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -39,27 +40,28 @@ static int clampi(int v, int lo, int hi)
     return v < lo ? lo : v > hi ? hi : v;
 }
 
-/* Bucket column of x, clamped to the grid; the same monotone expression is
+/* Bucket index of coordinate x along one axis (origin x0, inverse bucket
+ * size inv, n buckets), clamped to the grid; the same monotone expression is
  * used for triangles and samples so that a triangle's buckets cover every
  * sample inside its bounding box. */
-static int col_of(const struct index *ix, double x)
+static int bucket_of(double x, double x0, double inv, int n)
 {
-    double f = (x - ix->x0) * ix->inv_w;
+    double f = (x - x0) * inv;
     if (!(f > 0.0))
         return 0;
-    if (f >= ix->gx)
-        return ix->gx - 1;
+    if (f >= n)
+        return n - 1;
     return (int)f;
+}
+
+static int col_of(const struct index *ix, double x)
+{
+    return bucket_of(x, ix->x0, ix->inv_w, ix->gx);
 }
 
 static int row_of(const struct index *ix, double y)
 {
-    double f = (y - ix->y0) * ix->inv_h;
-    if (!(f > 0.0))
-        return 0;
-    if (f >= ix->gy)
-        return ix->gy - 1;
-    return (int)f;
+    return bucket_of(y, ix->y0, ix->inv_h, ix->gy);
 }
 
 static void tri_bbox(const double *uv, const int *t, double *lo, double *hi)
@@ -118,13 +120,14 @@ static enum ap_status index_build(const struct ap_mesh *m, const double *uv, str
         tri_bbox(uv, m->tri + 3 * (size_t)f, a, b);
         int c0 = col_of(ix, a[0]), c1 = col_of(ix, b[0]);
         int r0 = row_of(ix, a[1]), r1 = row_of(ix, b[1]);
+        total += (long)(r1 - r0 + 1) * (c1 - c0 + 1);
+        if (total > INT_MAX) /* before the work: folded UVs can cover every bucket */
+            return ap_error_set(err, AP_ELIMIT, -1,
+                                "bucket index too large (over %d entries by face %d)", INT_MAX, f);
         for (int r = r0; r <= r1; r++)
             for (int c = c0; c <= c1; c++)
                 ix->start[(size_t)r * gx + c + 1]++;
-        total += (long)(r1 - r0 + 1) * (c1 - c0 + 1);
     }
-    if (total > 0x7fffffffL)
-        return ap_error_set(err, AP_ELIMIT, -1, "bucket index too large (%ld entries)", total);
     for (size_t k = 0; k < nbk; k++)
         ix->start[k + 1] += ix->start[k];
     ix->face = malloc((size_t)(total > 0 ? total : 1) * sizeof *ix->face);
@@ -296,6 +299,10 @@ enum ap_status ap_remesh_grid(const struct ap_mesh *m, const double *uv, int row
                             cols);
     if (m->nf <= 0)
         return ap_error_set(err, AP_EEMPTY, -1, "no faces to remesh");
+    /* Sample ids are ints (g->face, the visit stamps). */
+    if ((long long)rows * cols > INT_MAX)
+        return ap_error_set(err, AP_ELIMIT, -1, "grid %d x %d has more than %d samples", rows, cols,
+                            INT_MAX);
     size_t ns = (size_t)rows * (size_t)cols;
     st = index_build(m, uv, &ix, err);
     if (st != AP_OK)

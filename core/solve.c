@@ -13,10 +13,10 @@
  * b_u, b_v  right-hand sides (boundary UVs weighted by α)
  * residual  max over u, v of ||A x - b||_2 / ||b||_2 (||r||_2 when ||b|| = 0)
  *
- * Failures are AP_ESOLVE with UMFPACK's status number and meaning (a zero
- * pivot is "singular matrix"), a non-finite weight or solution naming the
- * vertex, or a residual above MAX_RESIDUAL; UMFPACK running out of memory is
- * AP_ENOMEM. uv is written only on success.
+ * Failures are AP_ESOLVE with the solver's (KLU's or UMFPACK's) status
+ * number and meaning (a zero pivot is "singular matrix"), a non-finite weight
+ * or solution naming the vertex, or a residual above MAX_RESIDUAL; the solver
+ * running out of memory is AP_ENOMEM. uv is written only on success.
  *
  * Choice of UMFPACK settings, measured 2026-12-13 with a throwaway driver in
  * /tmp on this 2-core machine (UMFPACK 5.7.9, OpenBLAS 0.3.21 pthread, -O2): flat n x n
@@ -96,7 +96,7 @@ const char *ap_solver_name(int n_interior)
 }
 
 /* The system in compressed rows: row r holds the columns Aj[Ap[r]..Ap[r+1]-1]
- * ascending, no duplicates (UMFPACK requires both). */
+ * ascending, no duplicates (UMFPACK requires both, KLU the latter). */
 struct system {
     long n;
     long *Ap, *Aj;

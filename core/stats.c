@@ -111,16 +111,16 @@ void ap_stats_compute(const double *values, int n, double *scratch, struct ap_st
         return;
     }
     bool logspace = lo > 0.0;
-    double span = logspace ? log(hi / lo) : hi - lo;
+    double span = logspace ? log(hi) - log(lo) : hi - lo; /* hi / lo may overflow */
     s->nbins = HIST_BINS;
     for (int b = 0; b < HIST_BINS; b++) {
         double f = (double)(b + 1) / HIST_BINS;
-        s->bin_upper[b] = logspace ? lo * exp(f * span) : lo + f * span;
+        s->bin_upper[b] = logspace ? exp(log(lo) + f * span) : lo + f * span;
     }
     s->bin_upper[HIST_BINS - 1] = hi; /* exact, so that max falls in the last bin */
     for (int i = 0; i < m; i++) {
         double x = scratch[i];
-        double f = logspace ? log(x / lo) / span : (x - lo) / span;
+        double f = logspace ? (log(x) - log(lo)) / span : (x - lo) / span;
         int b = (int)(f * HIST_BINS);
         if (b < 0)
             b = 0;

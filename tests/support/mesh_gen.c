@@ -48,19 +48,19 @@ struct ap_mesh test_mesh_view(const struct test_mesh *m)
     return v;
 }
 
-/* The grid of n x n vertices over [x0, x0+size]^2, interior jittered, cells
- * split by a random diagonal; z = 0. */
-static int square_grid(int n, double x0, double size, double jitter, struct test_rng *rng,
-                       struct test_mesh *m)
+/* The grid of nx x ny vertices over [x0, x0+size]^2, interior jittered, cells
+ * split by a random diagonal (or all SW-NE); z = 0. */
+static int grid(int nx, int ny, double x0, double size, double jitter, enum test_diagonals diag,
+                struct test_rng *rng, struct test_mesh *m)
 {
     memset(m, 0, sizeof *m);
-    if (n < 2)
+    if (nx < 2 || ny < 2)
         return -1;
     if (!(jitter > 0))
         jitter = 0;
     if (jitter > 0.15)
         jitter = 0.15;
-    size_t nv = (size_t)n * (size_t)n, nf = 2 * (size_t)(n - 1) * (size_t)(n - 1);
+    size_t nv = (size_t)nx * (size_t)ny, nf = 2 * (size_t)(nx - 1) * (size_t)(ny - 1);
     m->xyz = malloc(3 * nv * sizeof *m->xyz);
     m->tri = malloc(3 * nf * sizeof *m->tri);
     if (!m->xyz || !m->tri) {
@@ -69,26 +69,26 @@ static int square_grid(int n, double x0, double size, double jitter, struct test
     }
     m->nv = (int)nv;
     m->nf = (int)nf;
-    double h = size / (n - 1);
-    for (int j = 0; j < n; j++) {
-        for (int i = 0; i < n; i++) {
-            double *p = m->xyz + 3 * ((size_t)j * n + i);
+    double hx = size / (nx - 1), hy = size / (ny - 1);
+    for (int j = 0; j < ny; j++) {
+        for (int i = 0; i < nx; i++) {
+            double *p = m->xyz + 3 * ((size_t)j * nx + i);
             /* Boundary coordinates are computed exactly as i/(n-1) so the
              * sides' vertices are evenly spaced to the last bit we can. */
-            p[0] = (i == n - 1) ? x0 + size : x0 + size * ((double)i / (n - 1));
-            p[1] = (j == n - 1) ? x0 + size : x0 + size * ((double)j / (n - 1));
+            p[0] = (i == nx - 1) ? x0 + size : x0 + size * ((double)i / (nx - 1));
+            p[1] = (j == ny - 1) ? x0 + size : x0 + size * ((double)j / (ny - 1));
             p[2] = 0;
-            if (i > 0 && i < n - 1 && j > 0 && j < n - 1 && jitter > 0) {
-                p[0] += test_rng_range(rng, -jitter, jitter) * h;
-                p[1] += test_rng_range(rng, -jitter, jitter) * h;
+            if (i > 0 && i < nx - 1 && j > 0 && j < ny - 1 && jitter > 0) {
+                p[0] += test_rng_range(rng, -jitter, jitter) * hx;
+                p[1] += test_rng_range(rng, -jitter, jitter) * hy;
             }
         }
     }
     int *t = m->tri;
-    for (int j = 0; j < n - 1; j++) {
-        for (int i = 0; i < n - 1; i++) {
-            int a = j * n + i, b = a + 1, c = a + n + 1, d = a + n;
-            if (test_rng_next(rng) >> 63) { /* diagonal a-c */
+    for (int j = 0; j < ny - 1; j++) {
+        for (int i = 0; i < nx - 1; i++) {
+            int a = j * nx + i, b = a + 1, c = a + nx + 1, d = a + nx;
+            if (diag == TEST_DIAG_SW_NE || test_rng_next(rng) >> 63) { /* diagonal a-c */
                 t[0] = a, t[1] = b, t[2] = c;
                 t[3] = a, t[4] = c, t[5] = d;
             } else { /* diagonal b-d */
@@ -105,7 +105,14 @@ int test_mesh_square(int n, double jitter, uint64_t seed, struct test_mesh *m)
 {
     struct test_rng rng;
     test_rng_seed(&rng, seed);
-    return square_grid(n, 0.0, 1.0, jitter, &rng, m);
+    return grid(n, n, 0.0, 1.0, jitter, TEST_DIAG_RANDOM, &rng, m);
+}
+
+int test_mesh_grid(int nx, int ny, enum test_diagonals diag, uint64_t seed, struct test_mesh *m)
+{
+    struct test_rng rng;
+    test_rng_seed(&rng, seed);
+    return grid(nx, ny, 0.0, 1.0, 0.0, diag, &rng, m);
 }
 
 void test_square_corners(int n, int corners[4])
@@ -121,7 +128,7 @@ int test_mesh_bumpy_patch(int approx_nv, uint64_t seed, struct test_mesh *m)
     struct test_rng rng;
     test_rng_seed(&rng, seed);
     int n = (int)lround(sqrt(approx_nv > 9 ? (double)approx_nv : 9.0));
-    if (square_grid(n, -1.0, 2.0, 0.15, &rng, m) != 0)
+    if (grid(n, n, -1.0, 2.0, 0.15, TEST_DIAG_RANDOM, &rng, m) != 0)
         return -1;
     double fx[4], fy[4], ph[4];
     for (int q = 0; q < 4; q++) {

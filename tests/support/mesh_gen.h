@@ -7,7 +7,7 @@
  * for the planar and height-field generators. Everything is reproducible from
  * a seed (struct test_rng, SplitMix64), on every platform.
  *
- * square grid   n x n vertices (i/(n-1), j/(n-1), 0), vertex id j*n + i, row j,
+ * square grid   n x n (or nx x ny) vertices (i/(n-1), j/(n-1), 0), vertex id j*n + i, row j,
  *               column i; each cell split by a random diagonal; interior
  *               vertices optionally jittered. The boundary vertices keep their
  *               regular spacing, so with corners test_square_corners() the
@@ -54,6 +54,17 @@ struct ap_mesh test_mesh_view(const struct test_mesh *m);
  * jitter 0 is the flat regular grid with random diagonals (Figure 5 of [G]).
  * Returns 0, or -1 when out of memory (m then holds nothing). */
 int test_mesh_square(int n, double jitter, uint64_t seed, struct test_mesh *m);
+
+/* How test_mesh_grid() splits each cell. */
+enum test_diagonals {
+    TEST_DIAG_RANDOM, /* a seeded random diagonal per cell */
+    TEST_DIAG_SW_NE   /* every diagonal from (i, j) to (i+1, j+1): no random draw */
+};
+
+/* The flat nx x ny grid over [0,1]^2 (nx, ny >= 2), vertex id j*nx + i,
+ * (i/(nx-1), j/(ny-1), 0), no jitter, faces counter-clockwise. Returns 0, or
+ * -1 when out of memory or too small (m then holds nothing). */
+int test_mesh_grid(int nx, int ny, enum test_diagonals diag, uint64_t seed, struct test_mesh *m);
 
 /* The four corner vertices of test_mesh_square(n): (0,0), (1,0), (1,1), (0,1),
  * in boundary loop order. */

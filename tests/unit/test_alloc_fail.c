@@ -6,7 +6,7 @@
  *
  * How: this program defines malloc, calloc, realloc and free itself, so the
  * dynamic linker binds every call in the process to them (the core, libc,
- * UMFPACK through SuiteSparse_config, OpenBLAS); they forward to glibc's
+ * KLU and UMFPACK through SuiteSparse_config, OpenBLAS); they forward to glibc's
  * exported __libc_malloc family. While armed they count the main thread's
  * allocations, fail the chosen one (or, in "persistent" mode, every one from
  * it on) and keep the set of blocks still live, so a leak is a block

@@ -103,6 +103,10 @@ static void test_param_values(void)
     CHECK(api_request_set_param(&r, "per_vertex", "1", &e) && r.per_vertex, "per_vertex");
     /* A refused value leaves the earlier one. */
     CHECK(!api_request_set_param(&r, "beta", "-3", &e) && r.opts.beta == 2.5, "beta kept");
+    /* An unknown name from the client is echoed as printable ASCII only. */
+    CHECK(!api_request_set_param(&r, "b\xff\nx", "1", &e) && e.code == API_CODE_BAD_PARAMETER &&
+              strstr(e.detail, "\"b??x\"") != NULL,
+          "detail %s", e.detail);
     api_request_free(&r);
 }
 

@@ -4,51 +4,12 @@
  * UV triangle get the closest point; degenerate UV triangles are harmless.
  */
 #include "core/remesh.h"
+#include "tests/support/mesh_gen.h"
 #include "tests/support/testlib.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
-
-static unsigned long long rng = 0x9E3779B97F4A7C15ULL;
-static double rnd(void)
-{
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return (double)(rng >> 11) / 9007199254740992.0;
-}
-
-/* Flat unit-square triangulation, nx x ny vertices, random diagonals, CCW. */
-static void square_mesh(int nx, int ny, double **xyz, int **tri, int *nv, int *nf)
-{
-    *nv = nx * ny;
-    *nf = 2 * (nx - 1) * (ny - 1);
-    *xyz = malloc(sizeof(double) * 3 * (size_t)*nv);
-    *tri = malloc(sizeof(int) * 3 * (size_t)*nf);
-    for (int j = 0; j < ny; j++)
-        for (int i = 0; i < nx; i++) {
-            double *p = *xyz + 3 * (size_t)(j * nx + i);
-            p[0] = (double)i / (nx - 1);
-            p[1] = (double)j / (ny - 1);
-            p[2] = 0.0;
-        }
-    int f = 0;
-    for (int j = 0; j + 1 < ny; j++)
-        for (int i = 0; i + 1 < nx; i++) {
-            int a = j * nx + i, b = a + 1, c = a + nx + 1, d = a + nx;
-            int *t = *tri + 3 * (size_t)f;
-            if (rnd() < 0.5) {
-                int q[6] = {a, b, c, a, c, d};
-                for (int k = 0; k < 6; k++)
-                    t[k] = q[k];
-            } else {
-                int q[6] = {a, b, d, b, c, d};
-                for (int k = 0; k < 6; k++)
-                    t[k] = q[k];
-            }
-            f += 2;
-        }
-}
 
 static double *xy_of(const double *xyz, int nv)
 {
@@ -72,9 +33,10 @@ static void bary_of(const double *uv, const int *t, double x, double y, double *
 
 static void test_identity_map(void)
 {
-    double *xyz;
-    int *tri, nv, nf;
-    square_mesh(9, 7, &xyz, &tri, &nv, &nf);
+    struct test_mesh tm;
+    CHECK(test_mesh_grid(9, 7, TEST_DIAG_RANDOM, 907, &tm) == 0, "out of memory");
+    double *xyz = tm.xyz;
+    int *tri = tm.tri, nv = tm.nv, nf = tm.nf;
     /* lift the mesh off the plane: z = a linear function, so interpolation
      * is exact and the 3D position is (x, y, 2x - y + 1) */
     for (int v = 0; v < nv; v++)
@@ -113,8 +75,7 @@ static void test_identity_map(void)
     free(g.face);
     free(g.bary);
     free(uv);
-    free(xyz);
-    free(tri);
+    test_mesh_free(&tm);
 }
 
 /* brute force: closest point over all faces */
@@ -136,9 +97,10 @@ static void test_outside_gets_closest_point(void)
 {
     /* UVs shrunk into a disc-like blob inside the square, so that the corners
      * and edges of the grid fall outside every triangle */
-    double *xyz;
-    int *tri, nv, nf;
-    square_mesh(12, 12, &xyz, &tri, &nv, &nf);
+    struct test_mesh tm;
+    CHECK(test_mesh_grid(12, 12, TEST_DIAG_RANDOM, 1212, &tm) == 0, "out of memory");
+    double *xyz = tm.xyz;
+    int *tri = tm.tri, nv = tm.nv, nf = tm.nf;
     double *uv = xy_of(xyz, nv);
     for (int v = 0; v < nv; v++) {
         double x = uv[2 * v] - 0.5, y = uv[2 * v + 1] - 0.5;
@@ -184,17 +146,17 @@ static void test_outside_gets_closest_point(void)
     free(g.face);
     free(g.bary);
     free(uv);
-    free(xyz);
-    free(tri);
+    test_mesh_free(&tm);
 }
 
 static void test_degenerate_uv_triangles(void)
 {
     /* every vertex of a 5x5 grid collapsed onto the diagonal u = v: all UV
      * triangles have zero area; every sample gets the closest point */
-    double *xyz;
-    int *tri, nv, nf;
-    square_mesh(5, 5, &xyz, &tri, &nv, &nf);
+    struct test_mesh tm;
+    CHECK(test_mesh_grid(5, 5, TEST_DIAG_RANDOM, 505, &tm) == 0, "out of memory");
+    double *xyz = tm.xyz;
+    int *tri = tm.tri, nv = tm.nv, nf = tm.nf;
     double *uv = xy_of(xyz, nv);
     for (int v = 0; v < nv; v++)
         uv[2 * v + 1] = uv[2 * v];
@@ -220,8 +182,7 @@ static void test_degenerate_uv_triangles(void)
     free(g.face);
     free(g.bary);
     free(uv);
-    free(xyz);
-    free(tri);
+    test_mesh_free(&tm);
 }
 
 static void test_bad_size(void)
@@ -233,6 +194,12 @@ static void test_bad_size(void)
     struct ap_error err = {0};
     CHECK(ap_remesh_grid(&m, uv, 1, 5, &g, &err) == AP_EINVAL, "1 row accepted");
     CHECK(g.points == NULL && g.rows == 0, "grid not empty on failure");
+    /* 65536 x 65536 samples do not fit the int sample ids (and 3 * 8 bytes
+     * per sample would overflow a 32-bit size): refused before allocating */
+    CHECK(ap_remesh_grid(&m, uv, 65536, 65536, &g, &err) == AP_ELIMIT, "2^32 samples accepted");
+    CHECK(g.points == NULL && g.rows == 0, "grid not empty on failure");
+    CHECK(ap_remesh_grid(&m, uv, INT_MAX, INT_MAX, &g, &err) == AP_ELIMIT,
+          "INT_MAX^2 samples accepted");
 }
 
 int main(int argc, char **argv)
@@ -243,7 +210,7 @@ int main(int argc, char **argv)
          test_outside_gets_closest_point},
         {"zero-area UV triangles: closest point, no division by zero",
          test_degenerate_uv_triangles},
-        {"a grid smaller than 2x2 is AP_EINVAL", test_bad_size},
+        {"a grid smaller than 2x2 is AP_EINVAL, over INT_MAX samples AP_ELIMIT", test_bad_size},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }

@@ -1,7 +1,8 @@
 /*
- * test_solve.c -- the interior solve [G §2], [N]: one UMFPACK factorization
- * reproduces what convex-combination weights must reproduce, reports its
- * residual, and refuses a singular system with AP_ESOLVE.
+ * test_solve.c -- the interior solve [G §2], [N]: one factorization (KLU for
+ * small systems, UMFPACK above) reproduces what convex-combination weights
+ * must reproduce, reports its residual, and refuses a singular system with
+ * AP_ESOLVE.
  *
  * The topology is built here from a small flat grid (topology.c is tested on
  * its own); weights are mean-value coordinates (Floater 2003), which are
@@ -10,59 +11,12 @@
  * own positions.
  */
 #include "core/solve.h"
+#include "tests/support/mesh_gen.h"
 #include "tests/support/testlib.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-static unsigned long long grid_rng = 88172645463325252ULL;
-static bool grid_random_diagonals = true; /* false: every diagonal SW-NE */
-static double grid_rand(void)
-{
-    grid_rng ^= grid_rng << 13;
-    grid_rng ^= grid_rng >> 7;
-    grid_rng ^= grid_rng << 17;
-    return (double)(grid_rng >> 11) / 9007199254740992.0;
-}
-
-/* faces CCW; xy has 3 coords per vertex (z = 0). */
-static void grid_mesh(int nx, int ny, double **xyz, int **tri, int *nv, int *nf)
-{
-    *nv = nx * ny;
-    *nf = 2 * (nx - 1) * (ny - 1);
-    *xyz = malloc(sizeof(double) * 3 * (size_t)*nv);
-    *tri = malloc(sizeof(int) * 3 * (size_t)*nf);
-    for (int j = 0; j < ny; j++)
-        for (int i = 0; i < nx; i++) {
-            double *p = *xyz + 3 * (size_t)(j * nx + i);
-            p[0] = (double)i / (nx - 1);
-            p[1] = (double)j / (ny - 1);
-            p[2] = 0.0;
-        }
-    int f = 0;
-    for (int j = 0; j + 1 < ny; j++)
-        for (int i = 0; i + 1 < nx; i++) {
-            int a = j * nx + i, b = a + 1, c = a + nx + 1, d = a + nx;
-            int *t = *tri + 3 * (size_t)f;
-            if (!grid_random_diagonals || grid_rand() < 0.5) {
-                t[0] = a;
-                t[1] = b;
-                t[2] = c;
-                t[3] = a;
-                t[4] = c;
-                t[5] = d;
-            } else {
-                t[0] = a;
-                t[1] = b;
-                t[2] = d;
-                t[3] = b;
-                t[4] = c;
-                t[5] = d;
-            }
-            f += 2;
-        }
-}
 
 /* Rings from faces by chaining (v, a, b) fans. */
 static void grid_topology(int nv, int nf, const int *tri, struct ap_topology *t)
@@ -204,15 +158,23 @@ struct fixture {
     double *alpha, *uv;
 };
 
-static void fixture_make(struct fixture *fx, int nx, int ny, double jitter)
+static void fixture_make(struct fixture *fx, int nx, int ny, double jitter,
+                         enum test_diagonals diag)
 {
-    grid_mesh(nx, ny, &fx->xyz, &fx->tri, &fx->nv, &fx->nf);
+    struct test_mesh m;
+    struct test_rng rng;
+    CHECK(test_mesh_grid(nx, ny, diag, 88172645463325252ULL, &m) == 0, "out of memory");
+    fx->xyz = m.xyz;
+    fx->tri = m.tri;
+    fx->nv = m.nv;
+    fx->nf = m.nf;
     grid_topology(fx->nv, fx->nf, fx->tri, &fx->t);
     double hx = 1.0 / (nx - 1), hy = 1.0 / (ny - 1);
+    test_rng_seed(&rng, 7);
     for (int v = 0; v < fx->nv; v++)
         if (!fx->t.is_boundary[v]) {
-            fx->xyz[3 * v] += jitter * hx * (grid_rand() - 0.5);
-            fx->xyz[3 * v + 1] += jitter * hy * (grid_rand() - 0.5);
+            fx->xyz[3 * v] += jitter * hx * (test_rng_uniform(&rng) - 0.5);
+            fx->xyz[3 * v + 1] += jitter * hy * (test_rng_uniform(&rng) - 0.5);
         }
     fx->alpha = grid_mvc(&fx->t, fx->xyz);
     fx->uv = malloc(sizeof(double) * 2 * (size_t)fx->nv);
@@ -237,7 +199,7 @@ static void fixture_free(struct fixture *fx)
 static void check_linear_reproduction(int nx, int ny, double jitter)
 {
     struct fixture fx;
-    fixture_make(&fx, nx, ny, jitter);
+    fixture_make(&fx, nx, ny, jitter, TEST_DIAG_RANDOM);
     CHECK(fx.t.n_interior == (nx - 2) * (ny - 2), "n_interior %d", fx.t.n_interior);
     double res = -1.0;
     struct ap_error err = {0};
@@ -270,7 +232,7 @@ static void test_linear_reproduction_large(void)
 static void test_boundary_untouched(void)
 {
     struct fixture fx;
-    fixture_make(&fx, 7, 6, 0.3);
+    fixture_make(&fx, 7, 6, 0.3, TEST_DIAG_RANDOM);
     double *before = malloc(sizeof(double) * 2 * (size_t)fx.nv);
     memcpy(before, fx.uv, sizeof(double) * 2 * (size_t)fx.nv);
     double res;
@@ -290,9 +252,7 @@ static void test_boundary_untouched(void)
 static void test_uniform_weights(void)
 {
     struct fixture fx;
-    grid_random_diagonals = false;
-    fixture_make(&fx, 10, 10, 0.0);
-    grid_random_diagonals = true;
+    fixture_make(&fx, 10, 10, 0.0, TEST_DIAG_SW_NE);
     free(fx.alpha);
     fx.alpha = calloc((size_t)fx.t.ring_start[fx.nv], sizeof(double));
     bool regular = true;
@@ -330,7 +290,7 @@ static void test_uniform_weights(void)
 static void test_singular_is_esolve(void)
 {
     struct fixture fx;
-    fixture_make(&fx, 6, 5, 0.0);
+    fixture_make(&fx, 6, 5, 0.0, TEST_DIAG_RANDOM);
     /* two adjacent interior vertices that average only each other:
      * rows u_a - u_b = 0 and u_b - u_a = 0 make A singular */
     int a = -1, b = -1, ka = -1;
@@ -365,7 +325,7 @@ static void test_singular_is_esolve(void)
 static void test_nonfinite_weight_is_esolve(void)
 {
     struct fixture fx;
-    fixture_make(&fx, 5, 5, 0.0);
+    fixture_make(&fx, 5, 5, 0.0, TEST_DIAG_RANDOM);
     int v = fx.t.interior_vertex[0];
     fx.alpha[fx.t.ring_start[v]] = NAN;
     double res;

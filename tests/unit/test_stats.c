@@ -95,6 +95,24 @@ static void test_empty(void)
     CHECK(isnan(s.min) && isnan(s.median) && isnan(s.mean) && isnan(s.max), "not NaN");
 }
 
+/* A span wider than the double range (hi / lo overflows): finite, increasing
+ * edges, the extremes in the first and last bins. */
+static void test_log_histogram_wide(void)
+{
+    double x[] = {1e-300, 1.0, 1e300}, scratch[3];
+    struct ap_stats s;
+    ap_stats_compute(x, 3, scratch, &s);
+    CHECK(s.nbins > 1 && bin_total(&s) == 3, "nbins %d total %d", s.nbins, bin_total(&s));
+    for (int b = 0; b < s.nbins; b++) {
+        CHECK(isfinite(s.bin_upper[b]), "edge %d is %g", b, s.bin_upper[b]);
+        CHECK(b == 0 || s.bin_upper[b] > s.bin_upper[b - 1], "edges not increasing at %d", b);
+    }
+    CHECK(s.bin_count[0] == 1 && s.bin_count[s.nbins - 1] == 1, "first %d last %d", s.bin_count[0],
+          s.bin_count[s.nbins - 1]);
+    CHECK(x[0] <= s.bin_upper[0] && s.bin_upper[s.nbins - 1] == 1e300, "edges %g .. %g",
+          s.bin_upper[0], s.bin_upper[s.nbins - 1]);
+}
+
 static void test_median_large_random(void)
 {
     /* a permutation of 0..n-1: the median is known whatever the order */
@@ -140,6 +158,7 @@ int main(int argc, char **argv)
         {"even count: median of the two middle; NaN skipped, inf unbounded",
          test_even_count_nan_inf},
         {"log-spaced histogram: counts sum to the finite count", test_log_histogram},
+        {"log-spaced histogram over 600 decades stays finite", test_log_histogram_wide},
         {"all equal: one bin; nonpositive min: linear bins", test_all_equal_and_nonpositive},
         {"no finite value: NaN summaries, no bins", test_empty},
         {"median by selection on a shuffled range", test_median_large_random},

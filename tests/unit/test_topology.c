@@ -4,13 +4,16 @@
  *
  * [N] shared/PAPER-NOTES.md, "Orientation", "Boundary loop", "Corners".
  *
- * Every validation error is read from a fixture in tests/data (a tiny OBJ
- * reader below: the api/ reader is not used so that this tests core/ alone)
+ * Every validation error is read from a fixture in tests/data (with the
+ * tests' own OBJ reader, tests/support/mesh_load: the api/ reader is not used
+ * so that this tests core/ alone)
  * and checked by status and element. The properties of rings and loops are
  * checked against facts recomputed here from the face list.
  */
 #include "core/boundary.h"
 #include "core/topology.h"
+#include "tests/support/mesh_gen.h"
+#include "tests/support/mesh_load.h"
 #include "tests/support/testlib.h"
 
 #include <math.h>
@@ -18,78 +21,20 @@
 #include <stdlib.h>
 #include <string.h>
 
-struct mesh {
-    int nv, nf;
-    double *xyz;
-    int *tri;
-};
-
-static void mesh_free(struct mesh *m)
-{
-    free(m->xyz);
-    free(m->tri);
-    memset(m, 0, sizeof *m);
-}
-
-static struct ap_mesh view(const struct mesh *m)
-{
-    struct ap_mesh a = {m->nv, m->nf, m->xyz, m->tri};
-    return a;
-}
-
-/* "v x y z" and "f i j k" (1-based; "i/t/n" forms keep i); false on I/O
- * failure. Indices are not range-checked: that is the core's job. */
-static bool load_obj(const char *path, struct mesh *m)
-{
-    FILE *fp = fopen(path, "r");
-    char line[512];
-    int capv = 0, capf = 0;
-
-    memset(m, 0, sizeof *m);
-    if (!fp)
-        return false;
-    while (fgets(line, sizeof line, fp)) {
-        if (line[0] == 'v' && line[1] == ' ') {
-            if (m->nv == capv) {
-                capv = capv ? 2 * capv : 64;
-                m->xyz = realloc(m->xyz, (size_t)capv * 3 * sizeof *m->xyz);
-            }
-            char *p = line + 2;
-            for (int i = 0; i < 3; i++)
-                m->xyz[3 * m->nv + i] = strtod(p, &p);
-            m->nv++;
-        } else if (line[0] == 'f' && line[1] == ' ') {
-            if (m->nf == capf) {
-                capf = capf ? 2 * capf : 64;
-                m->tri = realloc(m->tri, (size_t)capf * 3 * sizeof *m->tri);
-            }
-            char *p = line + 2;
-            for (int i = 0; i < 3; i++) {
-                m->tri[3 * m->nf + i] = (int)strtol(p, &p, 10) - 1;
-                while (*p && *p != ' ' && *p != '\t')
-                    p++;
-            }
-            m->nf++;
-        }
-    }
-    fclose(fp);
-    return true;
-}
-
-static bool load_fixture(const char *name, struct mesh *m)
+static bool load_fixture(const char *name, struct test_mesh *m)
 {
     char path[512];
     snprintf(path, sizeof path, "tests/data/%s", name);
-    bool ok = load_obj(path, m);
+    bool ok = test_mesh_load_obj(path, m) == 0;
     CHECK(ok, "cannot read %s (tests run from the repository root)", path);
     return ok;
 }
 
-static bool load_shared(const char *name, struct mesh *m)
+static bool load_shared(const char *name, struct test_mesh *m)
 {
     char path[512];
     snprintf(path, sizeof path, "%s/%s", test_meshes_dir(), name);
-    bool ok = load_obj(path, m);
+    bool ok = test_mesh_load_obj(path, m) == 0;
     CHECK(ok, "cannot read %s", path);
     return ok;
 }
@@ -98,41 +43,10 @@ static const char *const shared_meshes[] = {"nefertiti.obj", "patch-01.obj", "bu
                                             "mushroom.obj"};
 #define N_SHARED ((int)(sizeof shared_meshes / sizeof shared_meshes[0]))
 
-/* n x n vertices on [0,1]^2, id j*n + i at (i, j)/(n-1), each cell split by
- * a diagonal chosen by a fixed pseudo-random sequence. */
-static void make_grid(int n, unsigned seed, struct mesh *m)
-{
-    m->nv = n * n;
-    m->nf = 2 * (n - 1) * (n - 1);
-    m->xyz = malloc((size_t)m->nv * 3 * sizeof *m->xyz);
-    m->tri = malloc((size_t)m->nf * 3 * sizeof *m->tri);
-    for (int j = 0; j < n; j++)
-        for (int i = 0; i < n; i++) {
-            double *p = m->xyz + 3 * (j * n + i);
-            p[0] = (double)i / (n - 1);
-            p[1] = (double)j / (n - 1);
-            p[2] = 0.0;
-        }
-    int *t = m->tri;
-    for (int j = 0; j + 1 < n; j++)
-        for (int i = 0; i + 1 < n; i++) {
-            int a = j * n + i, b = a + 1, c = a + n + 1, d = a + n;
-            seed = seed * 1103515245u + 12345u;
-            if ((seed >> 16) & 1) {
-                int f[6] = {a, b, c, a, c, d};
-                memcpy(t, f, sizeof f);
-            } else {
-                int f[6] = {a, b, d, b, c, d};
-                memcpy(t, f, sizeof f);
-            }
-            t += 6;
-        }
-}
-
 #define PI 3.14159265358979323846
 
 /* An n x m grid wrapped into a torus (closed, V-E+F = 0). */
-static void make_torus(int n, int mm, struct mesh *m)
+static void make_torus(int n, int mm, struct test_mesh *m)
 {
     m->nv = n * mm;
     m->nf = 2 * n * mm;
@@ -159,12 +73,12 @@ static void make_torus(int n, int mm, struct mesh *m)
 
 static void expect_error(const char *fixture, enum ap_status want, long element)
 {
-    struct mesh m;
+    struct test_mesh m;
     struct ap_topology t;
     struct ap_error err = {AP_OK, -2, ""};
     if (!load_fixture(fixture, &m))
         return;
-    struct ap_mesh am = view(&m);
+    struct ap_mesh am = test_mesh_view(&m);
     enum ap_status st = ap_topology_build(&am, &t, &err);
     CHECK(st == want, "%s: status %s, want %s (%s)", fixture, ap_status_code(st),
           ap_status_code(want), err.detail);
@@ -174,7 +88,7 @@ static void expect_error(const char *fixture, enum ap_status want, long element)
     CHECK(err.detail[0] != '\0', "%s: empty detail", fixture);
     CHECK(t.ring_start == NULL && t.loop == NULL, "%s: failure left arrays in *t", fixture);
     ap_topology_free(&t);
-    mesh_free(&m);
+    test_mesh_free(&m);
 }
 
 static void test_index_out_of_range(void)
@@ -318,12 +232,12 @@ static void test_edge_faults_either_direction(void)
  * loop but a handle: not a disk, V-E+F = -1. */
 static void test_torus(void)
 {
-    struct mesh m;
+    struct test_mesh m;
     struct ap_error err;
     make_torus(8, 6, &m);
     CHECK(build_inline(m.nv, m.xyz, m.nf, m.tri, &err) == AP_ECLOSED, "%s", err.detail);
     CHECK(build_inline(m.nv, m.xyz, m.nf - 1, m.tri, &err) == AP_EGENUS, "%s", err.detail);
-    mesh_free(&m);
+    test_mesh_free(&m);
 }
 
 /* --- facts recomputed from the face list ------------------------------- */
@@ -341,7 +255,7 @@ static int edge_cmp(const void *a, const void *b)
 }
 
 /* The distinct undirected edges with their face counts, sorted. */
-static struct edge *edge_list(const struct mesh *m, int *ne)
+static struct edge *edge_list(const struct test_mesh *m, int *ne)
 {
     struct edge *e = malloc((size_t)m->nf * 3 * sizeof *e);
     int n = 0;
@@ -376,7 +290,7 @@ static bool is_rotation(const int *f, int a, int b, int c)
 }
 
 /* The ring of every vertex against [N] "Orientation" and topology.h. */
-static void check_rings(const char *name, const struct mesh *m, const struct ap_topology *t,
+static void check_rings(const char *name, const struct test_mesh *m, const struct ap_topology *t,
                         const struct edge *e, int ne)
 {
     int *deg = calloc((size_t)m->nv, sizeof *deg), *seen = calloc((size_t)m->nf, sizeof *seen);
@@ -419,7 +333,7 @@ static void check_rings(const char *name, const struct mesh *m, const struct ap_
  * vertex once, and each step loop[i] -> loop[i+1] is a boundary edge that a
  * face traverses in that direction (the face, hence the interior, on the
  * left). is_boundary is the set of vertices on one-face edges. */
-static void check_loop(const char *name, const struct mesh *m, const struct ap_topology *t,
+static void check_loop(const char *name, const struct test_mesh *m, const struct ap_topology *t,
                        const struct edge *e, int ne)
 {
     bool *on = calloc((size_t)m->nv, sizeof *on), *visited = calloc((size_t)m->nv, 1);
@@ -465,13 +379,13 @@ static void check_loop(const char *name, const struct mesh *m, const struct ap_t
 static void test_shared_meshes_are_disks(void)
 {
     for (int i = 0; i < N_SHARED; i++) {
-        struct mesh m;
+        struct test_mesh m;
         struct ap_topology t;
         struct ap_error err;
         int ne;
         if (!load_shared(shared_meshes[i], &m))
             continue;
-        struct ap_mesh am = view(&m);
+        struct ap_mesh am = test_mesh_view(&m);
         enum ap_status st = ap_topology_build(&am, &t, &err);
         CHECK(st == AP_OK, "%s: %s", shared_meshes[i], err.detail);
         if (st == AP_OK) {
@@ -485,17 +399,17 @@ static void test_shared_meshes_are_disks(void)
         }
         ap_topology_free(&t);
         ap_topology_free(&t); /* idempotent */
-        mesh_free(&m);
+        test_mesh_free(&m);
     }
 }
 
 /* The same input gives the same arrays (the ring start is deterministic). */
 static void test_deterministic(void)
 {
-    struct mesh m;
+    struct test_mesh m;
     if (!load_shared("patch-01.obj", &m))
         return;
-    struct ap_mesh am = view(&m);
+    struct ap_mesh am = test_mesh_view(&m);
     struct ap_topology a, b;
     struct ap_error err;
     CHECK(ap_topology_build(&am, &a, &err) == AP_OK, "%s", err.detail);
@@ -510,22 +424,22 @@ static void test_deterministic(void)
     }
     ap_topology_free(&a);
     ap_topology_free(&b);
-    mesh_free(&m);
+    test_mesh_free(&m);
 }
 
 /* The flat grid: the loop runs counter-clockwise in the plane, every loop
  * edge's face lies to its left, and the grid's own rings are closed. */
 static void test_flat_grid_loop(void)
 {
-    struct mesh m;
+    struct test_mesh m;
     struct ap_topology t;
     struct ap_error err;
     int ne;
-    make_grid(21, 7u, &m);
-    struct ap_mesh am = view(&m);
+    CHECK(test_mesh_square(21, 0.0, 7, &m) == 0, "out of memory");
+    struct ap_mesh am = test_mesh_view(&m);
     CHECK(ap_topology_build(&am, &t, &err) == AP_OK, "%s", err.detail);
     if (!t.loop) {
-        mesh_free(&m);
+        test_mesh_free(&m);
         return;
     }
     struct edge *e = edge_list(&m, &ne);
@@ -552,7 +466,7 @@ static void test_flat_grid_loop(void)
     }
     free(e);
     ap_topology_free(&t);
-    mesh_free(&m);
+    test_mesh_free(&m);
 }
 
 /* --- the boundary on the square ----------------------------------------- */
@@ -575,7 +489,7 @@ static int loop_pos(const struct ap_topology *t, int v)
 /* Corners exact, side vertices with their fixed coordinate exactly 0 or 1,
  * strictly monotone along each side and at the 3D arc-length fraction, the
  * loop's UV signed area +1 (counter-clockwise), side_mask bits right. */
-static void check_square(const char *name, const struct mesh *m, const struct ap_topology *t,
+static void check_square(const char *name, const struct test_mesh *m, const struct ap_topology *t,
                          const double *uv, const unsigned char *mask, const int c[4])
 {
     static const double cu[4] = {0, 1, 1, 0}, cv[4] = {0, 0, 1, 1};
@@ -629,7 +543,7 @@ static void check_square(const char *name, const struct mesh *m, const struct ap
 /* [N] "Corners": each default corner k is, among the loop positions it may
  * take (after corner k-1, leaving room for the rest), one nearest to k/4 of
  * the loop's arc length from loop[0]; corner 0 is loop[0]. */
-static void check_default_corners(const char *name, const struct mesh *m,
+static void check_default_corners(const char *name, const struct test_mesh *m,
                                   const struct ap_topology *t, const int c[4])
 {
     int nb = t->n_boundary, prev = 0;
@@ -654,16 +568,16 @@ static void check_default_corners(const char *name, const struct mesh *m,
 static void test_default_corners_shared(void)
 {
     for (int i = 0; i < N_SHARED; i++) {
-        struct mesh m;
+        struct test_mesh m;
         struct ap_topology t;
         struct ap_error err;
         int c[4];
         if (!load_shared(shared_meshes[i], &m))
             continue;
-        struct ap_mesh am = view(&m);
+        struct ap_mesh am = test_mesh_view(&m);
         if (ap_topology_build(&am, &t, &err) != AP_OK) {
             CHECK(0, "%s: %s", shared_meshes[i], err.detail);
-            mesh_free(&m);
+            test_mesh_free(&m);
             continue;
         }
         double *uv = malloc((size_t)m.nv * 2 * sizeof *uv);
@@ -678,7 +592,7 @@ static void test_default_corners_shared(void)
         free(uv);
         free(mask);
         ap_topology_free(&t);
-        mesh_free(&m);
+        test_mesh_free(&m);
     }
 }
 
@@ -687,12 +601,12 @@ static void test_default_corners_shared(void)
  * (x, y). */
 static void test_grid_square_is_identity(void)
 {
-    struct mesh m;
+    struct test_mesh m;
     struct ap_topology t;
     struct ap_error err;
     int c[4];
-    make_grid(21, 11u, &m);
-    struct ap_mesh am = view(&m);
+    CHECK(test_mesh_square(21, 0.0, 11, &m) == 0, "out of memory");
+    struct ap_mesh am = test_mesh_view(&m);
     CHECK(ap_topology_build(&am, &t, &err) == AP_OK, "%s", err.detail);
     double *uv = calloc((size_t)m.nv * 2, sizeof *uv);
     unsigned char *mask = calloc((size_t)m.nv, 1);
@@ -712,13 +626,13 @@ static void test_grid_square_is_identity(void)
     free(uv);
     free(mask);
     ap_topology_free(&t);
-    mesh_free(&m);
+    test_mesh_free(&m);
 }
 
-static enum ap_status place(const struct mesh *m, const struct ap_topology *t, const int *corners,
-                            int used[4], struct ap_error *err)
+static enum ap_status place(const struct test_mesh *m, const struct ap_topology *t,
+                            const int *corners, int used[4], struct ap_error *err)
 {
-    struct ap_mesh am = view(m);
+    struct ap_mesh am = test_mesh_view(m);
     double *uv = malloc((size_t)m->nv * 2 * sizeof *uv);
     unsigned char *mask = malloc((size_t)m->nv);
     enum ap_status st = ap_boundary_to_square(&am, t, corners, uv, mask, used, err);
@@ -731,16 +645,16 @@ static enum ap_status place(const struct mesh *m, const struct ap_topology *t, c
 
 static void test_explicit_corners(void)
 {
-    struct mesh m;
+    struct test_mesh m;
     struct ap_topology t;
     struct ap_error err;
     int d[4], used[4];
     if (!load_shared("nefertiti.obj", &m))
         return;
-    struct ap_mesh am = view(&m);
+    struct ap_mesh am = test_mesh_view(&m);
     if (ap_topology_build(&am, &t, &err) != AP_OK) {
         CHECK(0, "%s", err.detail);
-        mesh_free(&m);
+        test_mesh_free(&m);
         return;
     }
     CHECK(place(&m, &t, NULL, d, &err) == AP_OK, "%s", err.detail);
@@ -773,7 +687,7 @@ static void test_explicit_corners(void)
     CHECK(place(&m, &t, negative, used, &err) == AP_ECORNERS && err.element == 0, "negative: %s",
           err.detail);
     ap_topology_free(&t);
-    mesh_free(&m);
+    test_mesh_free(&m);
 }
 
 /* Three boundary vertices cannot hold four corners. */
@@ -781,8 +695,8 @@ static void test_short_loop(void)
 {
     static const double xyz[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0.3, 0.3, 0.1};
     static const int tri[9] = {0, 1, 3, 1, 2, 3, 2, 0, 3};
-    struct mesh m = {4, 3, (double *)xyz, (int *)tri};
-    struct ap_mesh am = view(&m);
+    struct test_mesh m = {4, 3, (double *)xyz, (int *)tri};
+    struct ap_mesh am = test_mesh_view(&m);
     struct ap_topology t;
     struct ap_error err;
     int used[4];
@@ -797,8 +711,8 @@ static void test_four_vertex_loop(void)
 {
     static const double xyz[15] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, 0.5, 0.5, 0.2};
     static const int tri[12] = {0, 1, 4, 1, 2, 4, 2, 3, 4, 3, 0, 4};
-    struct mesh m = {5, 4, (double *)xyz, (int *)tri};
-    struct ap_mesh am = view(&m);
+    struct test_mesh m = {5, 4, (double *)xyz, (int *)tri};
+    struct ap_mesh am = test_mesh_view(&m);
     struct ap_topology t;
     struct ap_error err;
     int used[4];
@@ -817,8 +731,8 @@ static void test_default_corner_ties(void)
 {
     static const double xyz[18] = {0, 0, 0, 1, 0, 0, 2, 0, 0, 2, 1, 0, 1, 1, 0, 0, 1, 0};
     static const int tri[12] = {0, 1, 4, 0, 4, 5, 1, 2, 3, 1, 3, 4};
-    struct mesh m = {6, 4, (double *)xyz, (int *)tri};
-    struct ap_mesh am = view(&m);
+    struct test_mesh m = {6, 4, (double *)xyz, (int *)tri};
+    struct ap_mesh am = test_mesh_view(&m);
     struct ap_topology t;
     struct ap_error err;
     int used[4];
@@ -837,8 +751,8 @@ static void test_default_corners_leave_room(void)
 {
     static const double xyz[18] = {0, 0, 0, 2, -1, 0, 5, -1.2, 0, 9, -0.5, 0, 10, 0, 0, 5, -0.4, 0};
     static const int tri[15] = {0, 1, 5, 1, 2, 5, 2, 3, 5, 3, 4, 5, 4, 0, 5};
-    struct mesh m = {6, 5, (double *)xyz, (int *)tri};
-    struct ap_mesh am = view(&m);
+    struct test_mesh m = {6, 5, (double *)xyz, (int *)tri};
+    struct ap_mesh am = test_mesh_view(&m);
     struct ap_topology t;
     struct ap_error err;
     int used[4];
