@@ -81,23 +81,12 @@ struct request {
 /* ------------------------------------------------------------------ */
 /* responses */
 
-static enum MHD_Result send_buffer(struct request *rq, struct MHD_Connection *conn, int status,
-                                   const char *ctype, struct api_buf *body, const char *allow,
-                                   int retry_after, bool close)
+/* Adds the headers, counts and queues resp (NULL: out of memory, close),
+ * then drops this reference to it. */
+static enum MHD_Result queue_response(struct request *rq, struct MHD_Connection *conn, int status,
+                                      struct MHD_Response *resp, const char *ctype,
+                                      const char *allow, int retry_after, bool close)
 {
-    struct MHD_Response *resp;
-    if (body && body->data && !body->failed) {
-        resp = MHD_create_response_from_buffer(body->len, body->data, MHD_RESPMEM_MUST_FREE);
-        if (resp) {
-            rq->bytes = body->len;
-            api_buf_init(body); /* the response owns the bytes now */
-        }
-    } else {
-        if (body)
-            api_buf_free(body);
-        resp = MHD_create_response_from_buffer(0, (void *)"", MHD_RESPMEM_PERSISTENT);
-        rq->bytes = 0;
-    }
     if (!resp)
         return MHD_NO;
     if (ctype)
@@ -119,6 +108,28 @@ static enum MHD_Result send_buffer(struct request *rq, struct MHD_Connection *co
     rq->status = status;
     rq->phase = PH_DONE;
     return r;
+}
+
+/* Answers with body's bytes, which the response takes over (body is left
+ * empty either way); a failed or missing body sends none. */
+static enum MHD_Result send_buffer(struct request *rq, struct MHD_Connection *conn, int status,
+                                   const char *ctype, struct api_buf *body, const char *allow,
+                                   int retry_after, bool close)
+{
+    struct MHD_Response *resp;
+    rq->bytes = 0;
+    if (body && body->data && !body->failed) {
+        resp = MHD_create_response_from_buffer(body->len, body->data, MHD_RESPMEM_MUST_FREE);
+        if (resp) {
+            rq->bytes = body->len;
+            api_buf_init(body); /* the response owns the bytes now */
+        }
+    } else {
+        resp = MHD_create_response_from_buffer(0, (void *)"", MHD_RESPMEM_PERSISTENT);
+    }
+    if (body)
+        api_buf_free(body); /* NULL-safe after the hand-over above */
+    return queue_response(rq, conn, status, resp, ctype, allow, retry_after, close);
 }
 
 static int retry_after_seconds(struct srv_server *s)
@@ -215,20 +226,12 @@ static enum MHD_Result get_route(struct request *rq, struct MHD_Connection *conn
                        srv_pool_workers(s->pool), srv_pool_capacity(s->pool), s->cfg.max_body,
                        s->cfg.max_vertices, s->cfg.max_grid_rows, s->cfg.max_grid_cols);
         return send_json_text(rq, conn, 200, srv_ctype_json, &b, 0);
-    case SRV_ROUTE_OPENAPI: {
-        struct MHD_Response *resp = MHD_create_response_from_buffer(
-            s->openapi_len, (void *)s->openapi, MHD_RESPMEM_PERSISTENT);
-        if (!resp)
-            return MHD_NO;
-        MHD_add_response_header(resp, MHD_HTTP_HEADER_CONTENT_TYPE, srv_ctype_json);
-        srv_metrics_request(s->metrics, rq->route, 200);
-        enum MHD_Result r = MHD_queue_response(conn, 200, resp);
-        MHD_destroy_response(resp);
-        rq->status = 200;
+    case SRV_ROUTE_OPENAPI:
         rq->bytes = s->openapi_len;
-        rq->phase = PH_DONE;
-        return r;
-    }
+        return queue_response(rq, conn, 200,
+                              MHD_create_response_from_buffer(s->openapi_len, (void *)s->openapi,
+                                                              MHD_RESPMEM_PERSISTENT),
+                              srv_ctype_json, NULL, 0, false);
     default:
         return send_problem(rq, conn, API_CODE_INTERNAL, NULL, "route %d has no handler",
                             rq->route);
@@ -482,6 +485,9 @@ static enum MHD_Result end_of_body(struct request *rq, struct MHD_Connection *co
     int fd = ci ? (int)ci->connect_fd : -1;
     if (!srv_job_start(j, conn, fd, rq->t0 + s->cfg.job_timeout)) {
         srv_job_release(j);
+        if (atomic_load(&s->draining))
+            return send_problem(rq, conn, API_CODE_SHUTTING_DOWN, NULL,
+                                "the service is shutting down; retry on another instance");
         srv_metrics_event(s->metrics, SRV_EV_QUEUE_REJECTED);
         return send_problem(rq, conn, API_CODE_QUEUE_FULL, NULL,
                             "all %d workers are busy and %d jobs are queued; retry later",
@@ -610,6 +616,19 @@ static void request_completed(void *cls, struct MHD_Connection *conn, void **con
     atomic_fetch_sub(&s->in_flight, 1);
 }
 
+/* libmicrohttpd's own messages, as event lines in the --log-format. */
+static void mhd_log(void *cls, const char *fmt, va_list ap)
+{
+    char msg[512];
+    (void)cls;
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    size_t n = strlen(msg);
+    while (n > 0 && (msg[n - 1] == '\n' || msg[n - 1] == '\r'))
+        msg[--n] = '\0';
+    if (n > 0)
+        srv_log_event(msg);
+}
+
 /* ------------------------------------------------------------------ */
 
 bool srv_http_start(struct srv_server *s, char *url, size_t urllen, char *err, size_t errlen)
@@ -645,12 +664,13 @@ bool srv_http_start(struct srv_server *s, char *url, size_t urllen, char *err, s
         return false;
     }
     s->quiesced = false;
-    s->mhd = MHD_start_daemon(
-        flags, (uint16_t)s->cfg.port, NULL, NULL, access_handler, s, MHD_OPTION_SOCK_ADDR, sa,
-        MHD_OPTION_THREAD_POOL_SIZE, (unsigned)s->cfg.http_threads, MHD_OPTION_NOTIFY_COMPLETED,
-        request_completed, s, MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)ceil(s->cfg.idle_timeout),
-        MHD_OPTION_CONNECTION_MEMORY_LIMIT, (size_t)256 * 1024, MHD_OPTION_LISTEN_BACKLOG_SIZE,
-        (unsigned)1024, MHD_OPTION_END);
+    s->mhd = MHD_start_daemon(flags, (uint16_t)s->cfg.port, NULL, NULL, access_handler, s,
+                              MHD_OPTION_EXTERNAL_LOGGER, mhd_log, NULL, MHD_OPTION_SOCK_ADDR, sa,
+                              MHD_OPTION_THREAD_POOL_SIZE, (unsigned)s->cfg.http_threads,
+                              MHD_OPTION_NOTIFY_COMPLETED, request_completed, s,
+                              MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)ceil(s->cfg.idle_timeout),
+                              MHD_OPTION_CONNECTION_MEMORY_LIMIT, (size_t)256 * 1024,
+                              MHD_OPTION_LISTEN_BACKLOG_SIZE, (unsigned)1024, MHD_OPTION_END);
     if (!s->mhd) {
         snprintf(err, errlen, "cannot listen on %s port %d: %s", s->cfg.bind, s->cfg.port,
                  strerror(errno));

@@ -37,6 +37,7 @@ struct srv_jobs {
     struct srv_metrics *metrics;
     pthread_t watcher;
     atomic_bool stop;
+    bool closed; /* srv_jobs_abandon_all ran: no new job may start */
 };
 
 enum reason { END_CLIENT_GONE, END_TIMEOUT, END_SHUTDOWN };
@@ -151,7 +152,7 @@ bool srv_job_start(struct srv_job *j, struct MHD_Connection *conn, int fd, doubl
     j->deadline = deadline;
     pthread_mutex_lock(&js->mu);
     j->refs = 2;
-    if (!srv_pool_submit(js->pool, &j->task)) {
+    if (js->closed || !srv_pool_submit(js->pool, &j->task)) {
         j->refs = 1;
         pthread_mutex_unlock(&js->mu);
         return false;
@@ -282,6 +283,11 @@ free_registry:
 
 void srv_jobs_abandon_all(struct srv_jobs *js)
 {
+    /* A body whose upload ends after this would otherwise start a job and
+     * leave its connection suspended when the daemon stops. */
+    pthread_mutex_lock(&js->mu);
+    js->closed = true;
+    pthread_mutex_unlock(&js->mu);
     for (;;) {
         pthread_mutex_lock(&js->mu);
         struct srv_job *j = js->watch_head;

@@ -47,12 +47,14 @@ void srv_jobs_free(struct srv_jobs *js);
 struct srv_job *srv_job_new(struct srv_jobs *js);
 /* Queues j and suspends conn; a fast worker never resumes a connection
  * not yet suspended. Call from the access handler. False when the queue is
- * full: nothing was queued or suspended, j is the caller's. */
+ * full or srv_jobs_abandon_all has run: nothing was queued or suspended, j
+ * is the caller's. */
 bool srv_job_start(struct srv_job *j, struct MHD_Connection *conn, int fd, double deadline);
 /* The connection's reference: call once the response is queued or the
  * request ended. Frees j with the last reference. */
 void srv_job_release(struct srv_job *j);
-/* Answers every unanswered job with 503 shutting_down (grace period over). */
+/* Answers every unanswered job with 503 shutting_down (grace period over);
+ * srv_job_start refuses from then on. */
 void srv_jobs_abandon_all(struct srv_jobs *js);
 
 double srv_now(void); /* CLOCK_MONOTONIC seconds */

@@ -134,7 +134,7 @@ int main(int argc, char **argv)
 
     wait_for_signal();
     int sig = last_signal;
-    snprintf(msg, sizeof msg, "%s: draining %d requests (grace %.0f s)",
+    snprintf(msg, sizeof msg, "%s: draining %d requests (grace %g s)",
              sig == SIGINT ? "SIGINT" : "SIGTERM", atomic_load(&s.in_flight), s.cfg.grace);
     srv_log_event(msg);
     srv_http_quiesce(&s);
@@ -144,11 +144,15 @@ int main(int argc, char **argv)
         wait_idle(&s, srv_now() + 2);
     }
     srv_http_stop(&s);
-    /* Running solves past the grace period are left to the exit. */
-    if (srv_pool_destroy(s.pool, 1)) {
-        srv_jobs_free(s.jobs);
-        srv_metrics_free(s.metrics);
+    if (!srv_pool_destroy(s.pool, 1)) {
+        /* A solve past the grace period is still running (its answer went
+         * out as 503). _exit: exit() would run library destructors, such
+         * as OpenBLAS's, under that worker's feet. */
+        srv_log_event("stopped; a solve still running was abandoned");
+        _exit(0);
     }
+    srv_jobs_free(s.jobs);
+    srv_metrics_free(s.metrics);
     srv_log_event("stopped");
     return 0;
 }

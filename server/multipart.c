@@ -12,6 +12,9 @@
 
 /* The post processor's own buffer; field names and boundaries must fit. */
 #define PP_BUFFER 65536
+/* A request has a handful of parts (mesh, directions, params, six fields);
+ * far more is an attack on memory (each part costs an allocation). */
+#define MAX_PARTS 256
 
 static bool grow(struct srv_part *p, size_t more)
 {
@@ -44,12 +47,16 @@ static enum MHD_Result iterate(void *cls, enum MHD_ValueKind kind, const char *k
         return MHD_NO;
     }
     if (off == 0 || !mp->current || strcmp(mp->current->name, key) != 0) {
-        if (!srv_parts_add(&mp->parts, key, "", 0))
+        if (++mp->nparts > MAX_PARTS) {
+            snprintf(mp->error, sizeof mp->error, "more than %d parts", MAX_PARTS);
+            mp->failed = true;
+            return MHD_NO;
+        }
+        /* current is the last part: appending after it walks nothing. */
+        struct srv_part **tail = mp->current ? &mp->current->next : &mp->parts;
+        if (!srv_parts_add(tail, key, "", 0))
             goto no_memory;
-        struct srv_part *last = mp->parts;
-        while (last->next)
-            last = last->next;
-        mp->current = last;
+        mp->current = *tail;
     }
     if (size) {
         struct srv_part *p = mp->current;
@@ -72,7 +79,8 @@ bool srv_multipart_begin(struct srv_multipart *mp, struct MHD_Connection *conn)
     mp->pp = MHD_create_post_processor(conn, PP_BUFFER, iterate, mp);
     if (!mp->pp) {
         snprintf(mp->error, sizeof mp->error,
-                 "multipart/form-data needs a boundary parameter in Content-Type");
+                 "multipart/form-data needs a boundary parameter of 2 or more characters "
+                 "in Content-Type");
         mp->failed = true;
         return false;
     }

@@ -16,7 +16,8 @@
 struct srv_multipart {
     struct MHD_PostProcessor *pp;
     struct srv_part *parts;   /* decoded so far, in arrival order */
-    struct srv_part *current; /* the part being filled */
+    struct srv_part *current; /* the part being filled, the last one */
+    int nparts;
     bool failed;
     char error[200]; /* what went wrong, when failed */
 };

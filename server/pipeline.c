@@ -107,13 +107,9 @@ static bool read_multipart(struct api_request *r, struct srv_pipeline_in *in, st
     if (params && !api_request_from_json(r, params->data, params->len, err))
         return false;
     if (mesh) {
-        if (api_mesh_sniff(mesh->data, mesh->len) == API_FORMAT_JSON) {
-            if (!api_mesh_read_json(mesh->data, mesh->len, &r->mesh, err))
-                return false;
-            r->have_mesh = true;
-        } else if (!read_mesh(r, mesh->data, mesh->len, false, err)) {
+        /* OBJ, OFF or JSON by content; replaces a mesh the params part gave. */
+        if (!read_mesh(r, mesh->data, mesh->len, false, err))
             return false;
-        }
         free(mesh->data); /* the mesh is parsed: give the memory back now */
         mesh->data = NULL;
         mesh->len = 0;

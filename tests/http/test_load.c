@@ -8,12 +8,14 @@
  * accepting and exits 0; past --grace the rest answer 503.
  * The slow job is a generated bumpy height-field grid sent as OBJ text.
  */
+#include <errno.h>
 #include <math.h>
 #include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "tests/support/http_client.h"
 #include "tests/support/testlib.h"
@@ -104,6 +106,24 @@ static void call_start(struct call *c, const struct http_daemon *d, const char *
     pthread_create(&c->t, NULL, call_main, c);
 }
 
+/* With one worker: a slow job a running and a slow job b queued behind it. */
+static void start_running_and_queued(const struct http_daemon *d, struct call *a, struct call *b)
+{
+    call_start(a, d, slow_obj, slow_len, 120000);
+    CHECK(wait_metric(d, "anisoparam_workers_busy", 1, 20), "the slow job never ran");
+    call_start(b, d, slow_obj, slow_len, 120000);
+    CHECK(wait_metric(d, "anisoparam_queue_depth", 1, 20), "the second job never queued");
+}
+
+/* POSTs the tiny mesh; returns the status. */
+static long post_tiny(const struct http_daemon *d, struct http_resp *r)
+{
+    struct http_req q = {
+        .path = "/v1/parameterize", .content_type = "model/obj", .body = tiny, .len = tiny_len};
+    http_do(d, &q, r);
+    return r->status;
+}
+
 static long call_join(struct call *c)
 {
     pthread_join(c->t, NULL);
@@ -116,16 +136,11 @@ static void test_full_queue_503_while_live(void)
     const char *args[] = {"--workers", "1", "--queue", "1", NULL};
     CHECK(http_daemon_start(&d, args), "start");
     struct call a, b;
-    call_start(&a, &d, slow_obj, slow_len, 120000);
-    CHECK(wait_metric(&d, "anisoparam_workers_busy", 1, 20), "the slow job never ran");
-    call_start(&b, &d, slow_obj, slow_len, 120000);
-    CHECK(wait_metric(&d, "anisoparam_queue_depth", 1, 20), "the second job never queued");
+    start_running_and_queued(&d, &a, &b);
 
     struct http_resp r;
-    struct http_req q = {
-        .path = "/v1/parameterize", .content_type = "model/obj", .body = tiny, .len = tiny_len};
     double t0 = http_now();
-    http_do(&d, &q, &r);
+    post_tiny(&d, &r);
     char code[64];
     CHECK(r.status == 503, "status %ld", r.status);
     CHECK(http_problem_code(&r, code, sizeof code) && !strcmp(code, "queue_full"), "code %s", code);
@@ -166,10 +181,7 @@ static void test_client_gone_before_start_is_dropped(void)
     CHECK(metric(&d, "anisoparam_solve_seconds_count") == 1, "solves: %g",
           metric(&d, "anisoparam_solve_seconds_count"));
     struct http_resp r;
-    struct http_req q = {
-        .path = "/v1/parameterize", .content_type = "model/obj", .body = tiny, .len = tiny_len};
-    http_do(&d, &q, &r);
-    CHECK(r.status == 200, "later request: %ld", r.status);
+    CHECK(post_tiny(&d, &r) == 200, "later request: %ld", r.status);
     http_resp_free(&r);
     http_resp_free(&a.r);
     http_resp_free(&b.r);
@@ -191,10 +203,7 @@ static void test_client_gone_mid_job_is_discarded(void)
     CHECK(metric(&d, "anisoparam_workers_busy") == 0, "worker still busy");
     CHECK(http_get(&d, "/livez", NULL) == 200, "livez after");
     struct http_resp r;
-    struct http_req q = {
-        .path = "/v1/parameterize", .content_type = "model/obj", .body = tiny, .len = tiny_len};
-    http_do(&d, &q, &r);
-    CHECK(r.status == 200, "later request: %ld", r.status);
+    CHECK(post_tiny(&d, &r) == 200, "later request: %ld", r.status);
     http_resp_free(&r);
     CHECK(http_daemon_stop(&d, SIGTERM, 20) == 0, "exit status");
 }
@@ -223,10 +232,7 @@ static void test_sigterm_finishes_jobs_in_flight(void)
     const char *args[] = {"--workers", "1", "--queue", "4", NULL};
     CHECK(http_daemon_start(&d, args), "start");
     struct call a, b;
-    call_start(&a, &d, slow_obj, slow_len, 120000);
-    CHECK(wait_metric(&d, "anisoparam_workers_busy", 1, 20), "the slow job never ran");
-    call_start(&b, &d, slow_obj, slow_len, 120000);
-    CHECK(wait_metric(&d, "anisoparam_queue_depth", 1, 20), "the second job never queued");
+    start_running_and_queued(&d, &a, &b);
     kill(d.pid, SIGTERM);
     http_sleep_ms(200);
     /* Draining: no new connections. */
@@ -248,10 +254,7 @@ static void test_sigterm_past_grace_answers_503(void)
     const char *args[] = {"--workers", "1", "--queue", "4", "--grace", "0.2", NULL};
     CHECK(http_daemon_start(&d, args), "start");
     struct call a, b;
-    call_start(&a, &d, slow_obj, slow_len, 120000);
-    CHECK(wait_metric(&d, "anisoparam_workers_busy", 1, 20), "the slow job never ran");
-    call_start(&b, &d, slow_obj, slow_len, 120000);
-    CHECK(wait_metric(&d, "anisoparam_queue_depth", 1, 20), "the second job never queued");
+    start_running_and_queued(&d, &a, &b);
     double t0 = http_now();
     kill(d.pid, SIGTERM);
     call_join(&b);
@@ -268,6 +271,54 @@ static void test_sigterm_past_grace_answers_503(void)
     http_resp_free(&b.r);
 }
 
+static void test_upload_ending_past_grace_answers_503(void)
+{
+    /* An upload still arriving when the grace period ends: its job must not
+     * start (its connection would still be suspended when the daemon
+     * stops); it is answered 503 and the daemon exits 0. A slow job keeps
+     * the one worker busy meanwhile. */
+    struct http_daemon d;
+    const char *args[] = {"--workers", "1", "--queue", "4", "--grace", "0.3", NULL};
+    CHECK(http_daemon_start(&d, args), "start");
+    struct call a;
+    call_start(&a, &d, slow_obj, slow_len, 120000);
+    CHECK(wait_metric(&d, "anisoparam_workers_busy", 1, 20), "the slow job never ran");
+    char head[256];
+    int k = snprintf(head, sizeof head,
+                     "POST /v1/parameterize HTTP/1.1\r\nHost: x\r\nContent-Type: model/obj\r\n"
+                     "Content-Length: %zu\r\n\r\n",
+                     slow_len);
+    int fd = http_raw_connect(d.port);
+    CHECK(fd >= 0, "connect");
+    size_t half = slow_len / 2;
+    CHECK(http_raw_send(fd, head, (size_t)k) && http_raw_send(fd, slow_obj, half), "first half");
+    /* Its headers are in (a request that starts after SIGTERM is refused). */
+    CHECK(wait_metric(&d, "anisoparam_parameterize_in_flight", 2, 10), "the upload never began");
+    double t0 = http_now();
+    kill(d.pid, SIGTERM);
+    http_sleep_ms(1000); /* the grace period (0.3 s) is over */
+    bool sent = http_raw_send(fd, slow_obj + half, slow_len - half);
+    int send_errno = errno;
+    char answer[4096];
+    http_raw_read(fd, answer, sizeof answer, 10);
+    close(fd);
+    if (!sent) {
+        char *log = http_daemon_log(&d);
+        fprintf(stderr, "# second half: %s after %.2f s; daemon log:\n%s\n", strerror(send_errno),
+                http_now() - t0, log);
+        free(log);
+    }
+    CHECK(sent, "second half not sent");
+    CHECK(http_raw_status(answer) == 503, "late upload answered: %.80s", answer);
+    CHECK(strstr(answer, "shutting_down") != NULL, "not shutting_down: %.300s", answer);
+    call_join(&a);
+    CHECK(a.r.status == 503 || a.r.status == 200, "running job: %ld", a.r.status);
+    http_resp_free(&a.r);
+    int st = http_daemon_stop(&d, SIGTERM, 30);
+    CHECK(st == 0, "exit status %d", st);
+    CHECK(http_now() - t0 < 10, "stop took %.1f s", http_now() - t0);
+}
+
 static const struct test_case cases[] = {
     {"full queue answers 503 + Retry-After at once; livez 200, readyz 503",
      test_full_queue_503_while_live},
@@ -279,6 +330,8 @@ static const struct test_case cases[] = {
     {"SIGTERM: running and queued jobs finish with 200, exit 0",
      test_sigterm_finishes_jobs_in_flight},
     {"SIGTERM past --grace: the rest answer 503, exit 0", test_sigterm_past_grace_answers_503},
+    {"an upload ending past --grace answers 503, exit 0",
+     test_upload_ending_past_grace_answers_503},
 };
 
 int main(int argc, char **argv)

@@ -346,6 +346,24 @@ static void test_400_malformed_multipart(void)
     http_resp_free(&r);
 }
 
+static void test_400_multipart_too_many_parts(void)
+{
+    /* 1000 one-byte fields: a request has a handful of parts, so this is
+     * refused as a whole instead of costing an allocation per part. */
+    const char part[] = "--XYZ\r\nContent-Disposition: form-data; name=\"x\"\r\n\r\n1\r\n";
+    size_t n = 1000, plen = sizeof part - 1, len = n * plen + 9;
+    char *body = malloc(len + 1);
+    for (size_t i = 0; i < n; i++)
+        memcpy(body + i * plen, part, plen);
+    memcpy(body + n * plen, "--XYZ--\r\n", 9);
+    struct http_resp r;
+    post("/v1/parameterize", "multipart/form-data; boundary=XYZ", body, len, &r);
+    check_problem(&r, 400, "malformed_multipart");
+    CHECK(strstr(r.body, "parts") != NULL, "detail does not name the part count: %s", r.body);
+    http_resp_free(&r);
+    free(body);
+}
+
 static void test_400_bad_parameter(void)
 {
     struct http_resp r;
@@ -532,8 +550,24 @@ static void test_json_log_format(void)
     if (!up)
         return;
     http_get(&d, "/livez", NULL);
-    http_sleep_ms(50);
+    /* A body cut short: libmicrohttpd's own message must be JSON too. */
+    const char cut[] = "POST /v1/parameterize HTTP/1.1\r\nHost: x\r\nContent-Type: model/obj\r\n"
+                       "Content-Length: 5000\r\n\r\nv 0 0 0\n";
+    http_raw_send_close(d.port, cut, sizeof cut - 1);
+    http_sleep_ms(200);
     char *log = http_daemon_log(&d);
+    int not_json = 0;
+    for (const char *l = log; *l;) {
+        const char *eol = strchr(l, '\n');
+        size_t n = eol ? (size_t)(eol - l) : strlen(l);
+        char *one = strndup(l, n);
+        cJSON *doc = cJSON_Parse(one);
+        if (!cJSON_IsObject(doc) && strncmp(one, "listening on ", 13) != 0 && not_json++ == 0)
+            CHECK(false, "a log line is not JSON: '%s'", one);
+        cJSON_Delete(doc);
+        free(one);
+        l += n + (eol ? 1 : 0);
+    }
     const char *line = strstr(log, "{\"time\"");
     bool found = false;
     for (; line; line = strstr(line + 1, "{\"time\"")) {
@@ -591,6 +625,8 @@ static const struct test_case cases[] = {
     {"malformed JSON is 400 malformed_json", test_400_malformed_json},
     {"malformed OBJ is 400 malformed_obj", test_400_malformed_obj},
     {"malformed multipart is 400 malformed_multipart", test_400_malformed_multipart},
+    {"a multipart body of 1000 parts is 400 malformed_multipart",
+     test_400_multipart_too_many_parts},
     {"bad parameters are 400 bad_parameter", test_400_bad_parameter},
     {"grid over --max-grid is 400 grid_too_large", test_400_grid_over_limit},
     {"directions not one per face is 400 directions_count", test_400_directions_count},

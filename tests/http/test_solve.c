@@ -169,12 +169,9 @@ static char *json_request(const char *mesh_member)
     return s;
 }
 
-static void test_json_mesh(void)
+/* POSTs a JSON request document and checks the answer is the CLI's. */
+static void check_json_request(const char *body)
 {
-    size_t n = strlen(mesh_json) + 16;
-    char *member = malloc(n);
-    snprintf(member, n, "\"mesh\": %s", mesh_json);
-    char *body = json_request(member);
     struct http_resp r;
     struct http_req q = {.path = "/v1/parameterize",
                          .content_type = "application/json",
@@ -183,6 +180,15 @@ static void test_json_mesh(void)
     http_do(&D, &q, &r);
     check_same(&r);
     http_resp_free(&r);
+}
+
+static void test_json_mesh(void)
+{
+    size_t n = strlen(mesh_json) + 16;
+    char *member = malloc(n);
+    snprintf(member, n, "\"mesh\": %s", mesh_json);
+    char *body = json_request(member);
+    check_json_request(body);
     free(body);
     free(member);
 }
@@ -195,32 +201,31 @@ static void test_json_obj_text(void)
     char *member = malloc(n);
     snprintf(member, n, "\"obj\": %s", quoted);
     char *body = json_request(member);
-    struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize",
-                         .content_type = "application/json",
-                         .body = body,
-                         .len = strlen(body)};
-    http_do(&D, &q, &r);
-    check_same(&r);
-    http_resp_free(&r);
+    check_json_request(body);
     free(body);
     free(member);
     free(quoted);
     cJSON_Delete(s);
 }
 
-static void test_multipart_as_curl_sends_it(void)
+/* POSTs the shared mesh as curl -F mesh=@patch-01.obj -F directions=@dirs.txt
+ * -F beta=2 -F grid=16x12 sends it. accept may be NULL. */
+static void curl_form(const char *path, const char *accept, struct http_resp *r)
 {
-    /* curl -F mesh=@patch.obj -F directions=@dirs.txt -F beta=2 -F grid=16x12 */
     struct http_part parts[] = {
         {"mesh", mesh_obj, mesh_len, "patch-01.obj"},
         {"directions", dirs_text, strlen(dirs_text), "dirs.txt"},
         {"beta", "2", 1, NULL},
         {"grid", "16x12", 5, NULL},
     };
+    struct http_req q = {.path = path, .parts = parts, .nparts = 4, .accept = accept};
+    http_do(&D, &q, r);
+}
+
+static void test_multipart_as_curl_sends_it(void)
+{
     struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize", .parts = parts, .nparts = 4};
-    http_do(&D, &q, &r);
+    curl_form("/v1/parameterize", NULL, &r);
     check_same(&r);
     http_resp_free(&r);
 }
@@ -315,16 +320,8 @@ static void test_raw_text_plain_without_field_is_cli_without_field(void)
 
 static void test_obj_response_is_cli_out_obj(void)
 {
-    struct http_part parts[] = {
-        {"mesh", mesh_obj, mesh_len, "patch-01.obj"},
-        {"directions", dirs_text, strlen(dirs_text), "dirs.txt"},
-        {"beta", "2", 1, NULL},
-        {"grid", "16x12", 5, NULL},
-    };
     struct http_resp r;
-    struct http_req q = {
-        .path = "/v1/parameterize", .parts = parts, .nparts = 4, .accept = "model/obj"};
-    http_do(&D, &q, &r);
+    curl_form("/v1/parameterize", "model/obj", &r);
     CHECK(r.status == 200, "status %ld: %.200s", r.status, r.body);
     CHECK(strstr(r.content_type, "model/obj") != NULL, "content type %s", r.content_type);
     CHECK(r.len == cli_obj_len && !memcmp(r.body, cli_obj, r.len),
@@ -335,16 +332,8 @@ static void test_obj_response_is_cli_out_obj(void)
 
 static void test_grid_obj_response_is_cli_out_grid_obj(void)
 {
-    struct http_part parts[] = {
-        {"mesh", mesh_obj, mesh_len, "patch-01.obj"},
-        {"directions", dirs_text, strlen(dirs_text), "dirs.txt"},
-        {"beta", "2", 1, NULL},
-        {"grid", "16x12", 5, NULL},
-    };
     struct http_resp r;
-    struct http_req q = {
-        .path = "/v1/parameterize?output=grid", .parts = parts, .nparts = 4, .accept = "model/obj"};
-    http_do(&D, &q, &r);
+    curl_form("/v1/parameterize?output=grid", "model/obj", &r);
     CHECK(r.status == 200, "status %ld: %.200s", r.status, r.body);
     CHECK(strstr(r.content_type, "model/obj") != NULL, "content type %s", r.content_type);
     CHECK(r.len == cli_grid_len && !memcmp(r.body, cli_grid, r.len),
@@ -373,15 +362,8 @@ struct worker_arg {
 static void *one_request(void *arg)
 {
     struct worker_arg *w = arg;
-    struct http_part parts[] = {
-        {"mesh", mesh_obj, mesh_len, "patch-01.obj"},
-        {"directions", dirs_text, strlen(dirs_text), "dirs.txt"},
-        {"beta", "2", 1, NULL},
-        {"grid", "16x12", 5, NULL},
-    };
     struct http_resp r;
-    struct http_req q = {.path = "/v1/parameterize", .parts = parts, .nparts = 4};
-    http_do(&D, &q, &r);
+    curl_form("/v1/parameterize", NULL, &r);
     if (r.status != 200)
         snprintf(w->why, sizeof w->why, "status %ld", r.status);
     else

@@ -135,19 +135,24 @@ bool http_daemon_start(struct http_daemon *d, const char *const *args)
 
 bool http_daemon_alive(struct http_daemon *d)
 {
-    return d->pid > 0 && waitpid(d->pid, NULL, WNOHANG) == 0;
+    if (d->pid <= 0 || d->reaped)
+        return false;
+    if (waitpid(d->pid, &d->wait_status, WNOHANG) != d->pid)
+        return true;
+    d->reaped = true; /* keep the status for http_daemon_stop */
+    return false;
 }
 
 int http_daemon_stop(struct http_daemon *d, int sig, double timeout)
 {
-    int status = 0, rc = -1;
+    int status = d->wait_status, rc = -1;
     if (d->pid <= 0)
         return -1;
-    kill(d->pid, sig ? sig : SIGTERM);
+    if (!d->reaped)
+        kill(d->pid, sig ? sig : SIGTERM);
     double until = http_now() + timeout;
     for (;;) {
-        pid_t w = waitpid(d->pid, &status, WNOHANG);
-        if (w == d->pid) {
+        if (d->reaped || waitpid(d->pid, &status, WNOHANG) == d->pid) {
             rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
             break;
         }
@@ -379,7 +384,7 @@ static const char *strcasestr_portable(const char *hay, const char *needle)
     return NULL;
 }
 
-static int raw_connect(int port)
+int http_raw_connect(int port)
 {
     int fd = socket(AF_INET, SOCK_STREAM, 0);
     if (fd < 0)
@@ -396,7 +401,7 @@ static int raw_connect(int port)
     return fd;
 }
 
-static bool send_all(int fd, const char *p, size_t n)
+bool http_raw_send(int fd, const char *p, size_t n)
 {
     while (n) {
         ssize_t k = send(fd, p, n, MSG_NOSIGNAL);
@@ -410,12 +415,8 @@ static bool send_all(int fd, const char *p, size_t n)
     return true;
 }
 
-long http_raw(int port, const char *req, size_t n, char *out, size_t cap, double timeout)
+long http_raw_read(int fd, char *out, size_t cap, double timeout)
 {
-    int fd = raw_connect(port);
-    if (fd < 0)
-        return -1;
-    send_all(fd, req, n);
     size_t got = 0;
     double until = http_now() + timeout;
     while (got + 1 < cap) {
@@ -439,16 +440,26 @@ long http_raw(int port, const char *req, size_t n, char *out, size_t cap, double
         }
     }
     out[got] = '\0';
-    close(fd);
     return (long)got;
+}
+
+long http_raw(int port, const char *req, size_t n, char *out, size_t cap, double timeout)
+{
+    int fd = http_raw_connect(port);
+    if (fd < 0)
+        return -1;
+    http_raw_send(fd, req, n);
+    long got = http_raw_read(fd, out, cap, timeout);
+    close(fd);
+    return got;
 }
 
 bool http_raw_send_close(int port, const char *req, size_t n)
 {
-    int fd = raw_connect(port);
+    int fd = http_raw_connect(port);
     if (fd < 0)
         return false;
-    bool ok = send_all(fd, req, n);
+    bool ok = http_raw_send(fd, req, n);
     close(fd);
     return ok;
 }

@@ -15,6 +15,8 @@
 
 struct http_daemon {
     pid_t pid;
+    bool reaped;     /* http_daemon_alive saw it exit; wait_status holds how */
+    int wait_status; /* from waitpid */
     int port;
     char base[64]; /* "http://127.0.0.1:PORT" */
     int err_fd;    /* the daemon's stderr, read by a thread */
@@ -77,6 +79,12 @@ long http_get(const struct http_daemon *d, const char *path, struct http_resp *r
  * after. Reads the answer up to cap-1 bytes or timeout; returns the bytes
  * read (out is NUL-terminated), -1 on connect failure. */
 long http_raw(int port, const char *req, size_t n, char *out, size_t cap, double timeout);
+/* The pieces of http_raw, for requests sent in several steps: a connection
+ * to 127.0.0.1:port (-1 on failure); send all n bytes; read an answer as
+ * http_raw does. The caller closes fd. */
+int http_raw_connect(int port);
+bool http_raw_send(int fd, const char *p, size_t n);
+long http_raw_read(int fd, char *out, size_t cap, double timeout);
 /* Opens a connection, sends n bytes, and closes it at once (no read). */
 bool http_raw_send_close(int port, const char *req, size_t n);
 
