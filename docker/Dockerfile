@@ -51,6 +51,11 @@ COPY examples/ /usr/share/anisoparam/examples/
 ENV ANISOPARAM_BIND=0.0.0.0 \
     ANISOPARAM_PORT=8080
 
+# Huge pages for malloc (about twice as fast on large patches; see
+# api/process_tuning.c). Set here, the binaries need not re-execute themselves
+# at start-up to set it.
+ENV GLIBC_TUNABLES=glibc.malloc.hugetlb=1
+
 # Numeric, so that Kubernetes' runAsNonRoot can verify it.
 USER 10001:10001
 WORKDIR /tmp
