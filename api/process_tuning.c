@@ -5,7 +5,12 @@
  * memory, and on the 2-core VMs this runs on a 4 KB page fault costs about
  * 3 ms per MB. Measured on the 100k-vertex benchmark patch (whole CLI run,
  * median of 3): 1.81 s with glibc's defaults, 1.39 s with the mallopt()
- * settings below, 0.77 s with huge pages as well.
+ * settings below, 0.77 s with huge pages as well. One arena: worker threads
+ * otherwise get arenas whose big blocks are mmap'd and unmapped per request,
+ * so every request faults its memory in again; in the main arena they are
+ * reused (daemon, repeated 100k requests: 0.60-0.65 s -> 0.49 s each). The
+ * price is one malloc lock for all workers, and a solve makes few, large
+ * allocations.
  */
 #define _GNU_SOURCE /* mallopt's M_ constants */
 #include "api/process_tuning.h"
@@ -34,6 +39,7 @@ void api_tune_process_memory(char **argv)
         if (n > 0 && (size_t)n < sizeof value && setenv("GLIBC_TUNABLES", value, 1) == 0)
             execv("/proc/self/exe", argv); /* returns only on failure */
     }
+    mallopt(M_ARENA_MAX, 1);
     mallopt(M_MMAP_THRESHOLD, (int)MMAP_THRESHOLD);
     mallopt(M_TRIM_THRESHOLD, (int)TRIM_THRESHOLD);
     mallopt(M_TOP_PAD, (int)TOP_PAD);
