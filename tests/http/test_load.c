@@ -6,7 +6,9 @@
  * job is discarded, and the daemon stays healthy; a job past --job-timeout
  * answers 504; SIGTERM lets running and queued jobs finish with 200, stops
  * accepting and exits 0; past --grace the rest answer 503.
- * The slow job is a generated bumpy height-field grid sent as OBJ text.
+ * The slow job is a generated bumpy height-field grid sent as OBJ text, large
+ * enough (about 200k vertices, a solve of about a second here) that a client
+ * giving up after 400 ms leaves while its job runs.
  */
 #include <errno.h>
 #include <math.h>
@@ -25,7 +27,7 @@ static size_t slow_len;
 static char *tiny;
 static size_t tiny_len;
 
-#define GRID_N 300
+#define GRID_N 450
 
 static void make_slow_mesh(int n)
 {
