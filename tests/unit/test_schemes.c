@@ -294,6 +294,34 @@ static double max_beta_rel_diff(const struct ap_result *a, const struct ap_resul
     return w;
 }
 
+/* Solves mesh a with field ha and its transformed copy b with field hb under
+ * scheme s at β = 100, and checks that UVs, β_max and the corners agree
+ * (what names the transformation in the messages). */
+static void check_same_map(const struct test_mesh *a, const double *ha, const struct test_mesh *b,
+                           const double *hb, enum ap_scheme s, const char *name, const char *what,
+                           double uv_tol, double beta_tol)
+{
+    struct ap_options o;
+    struct ap_result ra, rb;
+    ap_options_init(&o);
+    o.scheme = s;
+    o.beta = 100;
+    o.directions = ha;
+    if (run(a, &o, &ra, name) != AP_OK)
+        return;
+    o.directions = hb;
+    if (run(b, &o, &rb, name) == AP_OK) {
+        double du = max_uv_diff(&ra, &rb, a->nv), db = max_beta_rel_diff(&ra, &rb, a->nv);
+        CHECK(du <= uv_tol, "%s %s: %s moves the UVs by %.3g", name, ap_scheme_name(s), what, du);
+        CHECK(db <= beta_tol, "%s %s: %s changes β_max by %.3g (relative)", name, ap_scheme_name(s),
+              what, db);
+        CHECK(memcmp(ra.corners, rb.corners, sizeof ra.corners) == 0, "%s %s: %s changes corners",
+              name, ap_scheme_name(s), what);
+        ap_result_free(&rb);
+    }
+    ap_result_free(&ra);
+}
+
 /* [N] "Orientation": results must not depend on where a ring starts. Listing
  * the faces in another order, each starting at another vertex, is the same
  * mesh; every scheme must give the same UVs and β_max. */
@@ -328,27 +356,9 @@ static void test_face_order_independent(void)
                 pm.tri[3 * f + c] = tm->tri[3 * perm[f] + (c + r) % 3];
             memcpy(ph + 3 * f, h + 3 * perm[f], 3 * sizeof(double));
         }
-        for (int s = 0; s < AP_SCHEME_COUNT; s++) {
-            struct ap_options o;
-            ap_options_init(&o);
-            o.scheme = (enum ap_scheme)s;
-            o.beta = 100;
-            o.directions = h;
-            struct ap_result a, b;
-            if (run(tm, &o, &a, set.names[i]) != AP_OK)
-                continue;
-            o.directions = ph;
-            if (run(&pm, &o, &b, set.names[i]) == AP_OK) {
-                double du = max_uv_diff(&a, &b, tm->nv), db = max_beta_rel_diff(&a, &b, tm->nv);
-                CHECK(du <= 1e-10, "%s %s: reordered faces change the UVs by %.3g", set.names[i],
-                      ap_scheme_name(o.scheme), du);
-                CHECK(db <= 1e-12, "%s %s: reordered faces change β_max by %.3g (relative)",
-                      set.names[i], ap_scheme_name(o.scheme), db);
-                CHECK(memcmp(a.corners, b.corners, sizeof a.corners) == 0, "corners changed");
-                ap_result_free(&b);
-            }
-            ap_result_free(&a);
-        }
+        for (int s = 0; s < AP_SCHEME_COUNT; s++)
+            check_same_map(tm, h, &pm, ph, (enum ap_scheme)s, set.names[i], "reordering faces",
+                           1e-10, 1e-12);
         free(pm.tri), free(h), free(ph), free(perm);
     }
     test_mesh_set_free(&set);
@@ -393,26 +403,8 @@ static void test_similarity_invariant(void)
                     R[a][0] * h[3 * f] + R[a][1] * h[3 * f + 1] + R[a][2] * h[3 * f + 2];
         const enum ap_scheme schemes[] = {AP_SCHEME_FLOATER, AP_SCHEME_CLAMPED,
                                           AP_SCHEME_CONSERVATIVE};
-        for (int s = 0; s < 3; s++) {
-            struct ap_options o;
-            ap_options_init(&o);
-            o.scheme = schemes[s];
-            o.beta = 100;
-            o.directions = h;
-            struct ap_result a, b;
-            if (run(tm, &o, &a, set.names[i]) != AP_OK)
-                continue;
-            o.directions = mh;
-            if (run(&mm, &o, &b, set.names[i]) == AP_OK) {
-                double du = max_uv_diff(&a, &b, tm->nv), db = max_beta_rel_diff(&a, &b, tm->nv);
-                CHECK(du <= 1e-9, "%s %s: a similarity moves the UVs by %.3g", set.names[i],
-                      ap_scheme_name(o.scheme), du);
-                CHECK(db <= 1e-9, "%s %s: a similarity changes β_max by %.3g (relative)",
-                      set.names[i], ap_scheme_name(o.scheme), db);
-                ap_result_free(&b);
-            }
-            ap_result_free(&a);
-        }
+        for (int s = 0; s < 3; s++)
+            check_same_map(tm, h, &mm, mh, schemes[s], set.names[i], "a similarity", 1e-9, 1e-9);
         free(h), free(mm.xyz), free(mh);
     }
     test_mesh_set_free(&set);
