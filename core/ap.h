@@ -6,7 +6,7 @@
  * [G]   I. Guskov, "An anisotropic mesh parameterization scheme".
  * [F97] M. S. Floater, "Parametrization and smooth approximation of surface
  *       triangulations", CAGD 14 (1997).
- * [N]   shared/PAPER-NOTES.md, the conventions this code follows.
+ * [N]   docs/conventions.md, the conventions this code follows.
  *
  * The core is pure C11 numerics: no I/O, no threads, no globals; every entry
  * point is reentrant. Vertex and face ids are 0-based ints.
@@ -16,6 +16,9 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+
+/* The product's version: the CLI, the daemon and the OpenAPI document say it. */
+#define AP_VERSION "0.2.0"
 
 /* Every way a call can fail. Values are part of the contract (the api layer
  * maps them to HTTP statuses and stable string codes): never reuse one. */
@@ -83,13 +86,21 @@ enum ap_scheme {
     AP_SCHEME_COUNT
 };
 
+/* The scheme names in enum order, NULL-terminated. */
+extern const char *const ap_scheme_names[AP_SCHEME_COUNT + 1];
 const char *ap_scheme_name(enum ap_scheme s);
 /* Returns true and sets *out when name is one of the names above. */
 bool ap_scheme_from_name(const char *name, enum ap_scheme *out);
 /* True for the schemes that use beta and the direction field. */
 bool ap_scheme_is_anisotropic(enum ap_scheme s);
 
+/* Bounds of the options. ap_options_check() enforces them and every front
+ * end derives its checks and messages from them. */
 #define AP_DEFAULT_CLAMP_FACTOR 0.9
+#define AP_BETA_MIN             0.0 /* beta >= 0, finite */
+#define AP_CLAMP_FACTOR_MIN     0.0 /* kappa in (0, 1] */
+#define AP_CLAMP_FACTOR_MAX     1.0
+#define AP_GRID_MIN             2 /* rows and columns of a grid, or 0 for none */
 
 struct ap_options {
     enum ap_scheme scheme;
@@ -104,6 +115,12 @@ struct ap_options {
 /* Fills o with the defaults: clamped, beta 0, kappa 0.9, no field, default
  * corners, no grid. */
 void ap_options_init(struct ap_options *o);
+
+/* The one range check of the options (scheme, beta, kappa, grid, finite
+ * directions against m's faces): AP_OK, or AP_EINVAL / AP_ELIMIT /
+ * AP_EDIRECTIONS with err naming the option. ap_parameterize() runs it. */
+enum ap_status ap_options_check(const struct ap_mesh *m, const struct ap_options *o,
+                                struct ap_error *err);
 
 /* Summary of a set of per-vertex values over the finite ones. */
 #define AP_HIST_BINS_MAX 32

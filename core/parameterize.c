@@ -41,36 +41,6 @@ static double now_ms(void)
     return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
-/* Parameters, checked before any work: each error names the parameter. */
-static enum ap_status check_options(const struct ap_mesh *m, const struct ap_options *o,
-                                    struct ap_error *err)
-{
-    if ((int)o->scheme < 0 || o->scheme >= AP_SCHEME_COUNT)
-        return ap_error_set(err, AP_EINVAL, -1, "scheme: unknown scheme %d", (int)o->scheme);
-    if (!isfinite(o->beta) || o->beta < 0.0)
-        return ap_error_set(err, AP_EINVAL, -1, "beta: must be a finite number >= 0, got %g",
-                            o->beta);
-    if (!(o->clamp_factor > 0.0 && o->clamp_factor <= 1.0))
-        return ap_error_set(err, AP_EINVAL, -1, "clamp_factor: must be in (0, 1], got %g",
-                            o->clamp_factor);
-    if ((o->grid_rows != 0 || o->grid_cols != 0) && (o->grid_rows < 2 || o->grid_cols < 2))
-        return ap_error_set(err, AP_EINVAL, -1,
-                            "grid: needs at least 2 rows and 2 columns, got %dx%d", o->grid_rows,
-                            o->grid_cols);
-    if ((long long)o->grid_rows * o->grid_cols > INT_MAX) /* [remesh.c]: int sample ids */
-        return ap_error_set(err, AP_ELIMIT, -1, "grid: %dx%d is more than %d samples", o->grid_rows,
-                            o->grid_cols, INT_MAX);
-    if (o->directions) {
-        for (int f = 0; f < m->nf; f++) {
-            const double *h = o->directions + 3 * (size_t)f;
-            if (!isfinite(h[0]) || !isfinite(h[1]) || !isfinite(h[2]))
-                return ap_error_set(err, AP_EDIRECTIONS, f,
-                                    "directions[%d] (face %d) is not a finite vector", f, f);
-        }
-    }
-    return AP_OK;
-}
-
 /* β_max and β_eff statistics over interior vertices; clamped counts the
  * vertices where the clamp lowered β [G §3.2]. */
 static enum ap_status summarize_betas(struct ap_result *res, struct ap_error *err)
@@ -111,9 +81,7 @@ enum ap_status ap_parameterize(const struct ap_mesh *m, const struct ap_options 
         err->element = -1;
         err->detail[0] = '\0';
     }
-    if (!m || !o)
-        return ap_error_set(err, AP_EINVAL, -1, "no %s", !m ? "mesh" : "options");
-    st = check_options(m, o, err);
+    st = ap_options_check(m, o, err);
     if (st != AP_OK)
         return st;
     st = ap_topology_build(m, &topo, err);

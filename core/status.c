@@ -1,5 +1,5 @@
 /*
- * status.c -- names of statuses and schemes, the error setter, defaults.
+ * status.c -- names of statuses and schemes, the error setter.
  */
 #include "core/ap.h"
 
@@ -63,7 +63,7 @@ enum ap_status ap_error_set(struct ap_error *err, enum ap_status st, long elemen
     return st;
 }
 
-static const char *const scheme_names[AP_SCHEME_COUNT] = {
+const char *const ap_scheme_names[AP_SCHEME_COUNT + 1] = {
     [AP_SCHEME_CLAMPED] = "clamped",           [AP_SCHEME_ANISOTROPIC] = "anisotropic",
     [AP_SCHEME_CONSERVATIVE] = "conservative", [AP_SCHEME_FLOATER] = "floater",
     [AP_SCHEME_FLOATER1997] = "floater1997",   [AP_SCHEME_UNIFORM] = "uniform",
@@ -71,13 +71,13 @@ static const char *const scheme_names[AP_SCHEME_COUNT] = {
 
 const char *ap_scheme_name(enum ap_scheme s)
 {
-    return (int)s >= 0 && s < AP_SCHEME_COUNT ? scheme_names[s] : "unknown";
+    return (int)s >= 0 && s < AP_SCHEME_COUNT ? ap_scheme_names[s] : "unknown";
 }
 
 bool ap_scheme_from_name(const char *name, enum ap_scheme *out)
 {
     for (int s = 0; s < AP_SCHEME_COUNT; s++) {
-        if (name && strcmp(name, scheme_names[s]) == 0) {
+        if (name && strcmp(name, ap_scheme_names[s]) == 0) {
             *out = (enum ap_scheme)s;
             return true;
         }
@@ -88,12 +88,4 @@ bool ap_scheme_from_name(const char *name, enum ap_scheme *out)
 bool ap_scheme_is_anisotropic(enum ap_scheme s)
 {
     return s == AP_SCHEME_CLAMPED || s == AP_SCHEME_ANISOTROPIC || s == AP_SCHEME_CONSERVATIVE;
-}
-
-void ap_options_init(struct ap_options *o)
-{
-    memset(o, 0, sizeof *o);
-    o->scheme = AP_SCHEME_CLAMPED;
-    o->beta = 0.0;
-    o->clamp_factor = AP_DEFAULT_CLAMP_FACTOR;
 }
