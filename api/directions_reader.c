@@ -7,6 +7,7 @@
  * Non-finite values ("nan", "inf", 1e999) are passed through unchanged: the
  * core rejects them with AP_EDIRECTIONS (422 bad_direction), naming the face.
  */
+#include "api/json.h"
 #include "api/mesh_io.h"
 #include "api/text_scan.h"
 
@@ -32,7 +33,7 @@ bool api_directions_from_cjson(const struct cJSON *arr, const char *field, int n
         return count_mismatch(err, (size_t)(n < 0 ? 0 : n), nf);
     double *d = malloc(sizeof(double) * 3 * (size_t)(nf ? nf : 1));
     if (!d)
-        return api_fail(err, API_CODE_INTERNAL, "out of memory reading %s", field);
+        return api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory reading %s", field);
     int i = 0;
     for (const cJSON *v = arr->child; v; v = v->next, i++) {
         if (!cJSON_IsArray(v) || cJSON_GetArraySize(v) != 3) {
@@ -56,12 +57,10 @@ bool api_directions_from_cjson(const struct cJSON *arr, const char *field, int n
 
 static bool read_json(const char *text, size_t len, int nf, double **out, struct api_error *err)
 {
-    const char *at = NULL;
-    cJSON *root = cJSON_ParseWithLengthOpts(text, len, &at, 0);
+    cJSON *root =
+        api_json_parse(text, len, API_CODE_MALFORMED_DIRECTIONS, "the direction field", err);
     if (!root)
-        return api_fail(err, API_CODE_MALFORMED_DIRECTIONS,
-                        "the direction field is not valid JSON (near byte %ld)",
-                        at && at >= text ? (long)(at - text) : -1L);
+        return false;
     bool ok = api_directions_from_cjson(root, "directions", nf, out, err);
     cJSON_Delete(root);
     return ok;
@@ -88,7 +87,7 @@ bool api_directions_read(const char *text, size_t len, int nf, double **out, str
             p++;
         if (p < end && *p != '\n' && *p != '#') {
             if (!api_grow((void **)&d, &cap, 3 * (n + 1), sizeof(double))) {
-                api_fail(err, API_CODE_INTERNAL, "out of memory reading the direction field");
+                api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory reading the direction field");
                 goto cleanup_d;
             }
             for (int k = 0; k < 3; k++) {
@@ -124,7 +123,7 @@ bool api_directions_read(const char *text, size_t len, int nf, double **out, str
         goto cleanup_d;
     }
     if (!d && !(d = malloc(sizeof(double)))) { /* nf == 0: still a valid pointer */
-        api_fail(err, API_CODE_INTERNAL, "out of memory reading the direction field");
+        api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory reading the direction field");
         goto cleanup_d;
     }
     *out = d;

@@ -52,7 +52,7 @@ static const struct entry api_table[API_CODE_COUNT] = {
     [API_CODE_NONE] = {500, "internal_error", "an error was reported without a code"},
     [API_CODE_CORE] = {500, "internal_error", "core error"}, /* resolved via core_table */
     [API_CODE_MALFORMED_JSON] = {400, "malformed_json", "the JSON body cannot be parsed"},
-    [API_CODE_MALFORMED_OBJ] = {400, "malformed_obj", "the mesh file cannot be parsed"},
+    [API_CODE_MALFORMED_OBJ] = {400, "malformed_obj", "the OBJ mesh cannot be parsed"},
     [API_CODE_MALFORMED_MULTIPART] = {400, "malformed_multipart",
                                       "the multipart body cannot be parsed"},
     [API_CODE_MALFORMED_DIRECTIONS] = {400, "malformed_directions",
@@ -77,6 +77,13 @@ static const struct entry api_table[API_CODE_COUNT] = {
     [API_CODE_SHUTTING_DOWN] = {503, "shutting_down", "the service is shutting down"},
     [API_CODE_TIMEOUT] = {504, "timeout", "the job ran past its time limit"},
     [API_CODE_INTERNAL] = {500, "internal_error", "internal error"},
+    [API_CODE_OUT_OF_MEMORY] = {503, "out_of_memory", "the service ran out of memory; retry later"},
+    [API_CODE_MALFORMED_OFF] = {400, "malformed_off", "the OFF mesh cannot be parsed"},
+    [API_CODE_MALFORMED_JSON_MESH] = {400, "malformed_json_mesh",
+                                      "the JSON mesh does not have the expected structure"},
+    /* The CLI's own: never sent over HTTP (the daemon reads and writes no files). */
+    [API_CODE_FILE_UNREADABLE] = {500, "file_unreadable", "an input file cannot be read"},
+    [API_CODE_FILE_UNWRITABLE] = {500, "file_unwritable", "an output file cannot be written"},
 };
 
 bool api_fail(struct api_error *err, enum api_code code, const char *fmt, ...)

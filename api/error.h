@@ -15,7 +15,7 @@ enum api_code {
     API_CODE_NONE = 0,
     API_CODE_CORE,                 /* see api_error.core */
     API_CODE_MALFORMED_JSON,       /* 400 */
-    API_CODE_MALFORMED_OBJ,        /* 400 (OBJ or OFF syntax) */
+    API_CODE_MALFORMED_OBJ,        /* 400 (OBJ syntax) */
     API_CODE_MALFORMED_MULTIPART,  /* 400 */
     API_CODE_MALFORMED_DIRECTIONS, /* 400 */
     API_CODE_DIRECTIONS_COUNT,     /* 400: not one direction per face */
@@ -33,6 +33,11 @@ enum api_code {
     API_CODE_SHUTTING_DOWN,        /* 503 */
     API_CODE_TIMEOUT,              /* 504 */
     API_CODE_INTERNAL,             /* 500: a bug */
+    API_CODE_OUT_OF_MEMORY,        /* 503: an allocation failed */
+    API_CODE_MALFORMED_OFF,        /* 400 (OFF syntax) */
+    API_CODE_MALFORMED_JSON_MESH,  /* 400: valid JSON, but not a mesh */
+    API_CODE_FILE_UNREADABLE,      /* CLI only: an input file cannot be read */
+    API_CODE_FILE_UNWRITABLE,      /* CLI only: an output file cannot be written */
     API_CODE_COUNT
 };
 

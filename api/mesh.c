@@ -2,6 +2,7 @@
  * mesh.c -- the owned mesh, format sniffing and the reader dispatch.
  */
 #include "api/mesh_io.h"
+#include "api/text_scan.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -25,10 +26,7 @@ struct ap_mesh api_mesh_view(const struct api_mesh *m)
 
 enum api_mesh_format api_mesh_sniff(const char *text, size_t len)
 {
-    size_t i = 0;
-    if (len >= 3 && (unsigned char)text[0] == 0xEF && (unsigned char)text[1] == 0xBB &&
-        (unsigned char)text[2] == 0xBF)
-        i = 3; /* UTF-8 byte order mark */
+    size_t i = (size_t)(api_skip_bom(text, text + len) - text);
     for (;;) {
         while (i < len && (text[i] == ' ' || text[i] == '\t' || text[i] == '\r' || text[i] == '\n'))
             i++;

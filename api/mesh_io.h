@@ -33,7 +33,9 @@ enum api_mesh_format api_mesh_sniff(const char *text, size_t len);
 /* OBJ: "v x y z" and "f a b c" lines (a/b/c forms, negative relative ids and
  * polygons fan-triangulated accepted), comments and other records ignored.
  * Face ids are checked against the vertex count here only for syntax
- * (0 is malformed); range is the core's check. Errors name the line. */
+ * (0 is malformed); range is the core's check. Errors name the line:
+ * malformed_obj, malformed_off, malformed_json / malformed_json_mesh, and
+ * out_of_memory. */
 bool api_mesh_read_obj(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
 bool api_mesh_read_off(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
 /* {"vertices": [[x,y,z],...], "faces": [[a,b,c],...]} given as text. */
@@ -62,10 +64,5 @@ bool api_directions_from_cjson(const struct cJSON *arr, const char *field, int n
 void api_obj_write_uv(const struct ap_mesh *m, const double *uv, struct api_buf *out);
 /* The remeshed grid as an OBJ quad mesh (rows x cols vertices, quads). */
 void api_obj_write_grid(const struct ap_grid *g, struct api_buf *out);
-
-/* Reads a whole file (or stdin for "-") into a NUL-terminated buffer. This
- * is the one I/O helper of api/, used by the CLI only. On success *data is
- * a new buffer the caller frees; on failure nothing is allocated. */
-bool api_read_file(const char *path, char **data, size_t *len, struct api_error *err);
 
 #endif

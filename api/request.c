@@ -1,28 +1,20 @@
 /*
- * request.c -- one parameterization request, however it arrived (CLI flags,
- * a JSON body, the query string, multipart fields), validated once here so
- * the CLI and the daemon accept and refuse exactly the same things.
- *
- * Parameters (names as the CLI's; [G] = Guskov's paper):
- *   scheme        one of ap_scheme_name()
- *   beta          β >= 0, finite                 [G §3.1]
- *   clamp_factor  κ in (0, 1]                    [G §3.2], PAPER-NOTES
- *   corners       four non-negative vertex ids "a,b,c,d" (the core checks
- *                 that they are boundary vertices in loop order)
- *   grid          "RxC", R, C >= 2
- *   per_vertex    boolean
+ * request.c -- one parameterization request, however it arrived; see
+ * request.h. The values of the parameter rows are parsed by api/params.c;
+ * this file adds the data parameters (the mesh, the directions), the JSON
+ * document's members, the limits and the assembly of the core's options.
  */
 #include "api/request.h"
+#include "api/json.h"
 
 #include <cjson/cJSON.h>
-#include <limits.h>
-#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 void api_request_init(struct api_request *r)
 {
     memset(r, 0, sizeof *r);
+    api_values_init(r->value);
     ap_options_init(&r->opts);
 }
 
@@ -32,306 +24,188 @@ void api_request_free(struct api_request *r)
         return;
     api_mesh_free(&r->mesh);
     free(r->directions);
-    free(r->directions_text);
+    api_values_free(r->value);
     api_request_init(r);
 }
 
-/* A whole-string double; false on trailing bytes (an overflow to inf is the
- * caller's range check). */
-static bool parse_double(const char *s, double *out)
+/* Forgets the directions: a later part or member replaces earlier ones. */
+static void drop_directions(struct api_request *r)
 {
-    char *end;
-    if (!s || !*s)
-        return false;
-    double x = strtod(s, &end);
-    if (end == s || *end != '\0')
-        return false;
-    *out = x;
-    return true;
-}
-
-/* A non-negative decimal int, the whole of [s, s+n). */
-static bool parse_uint(const char *s, size_t n, int *out)
-{
-    long v = 0;
-    if (n == 0)
-        return false;
-    for (size_t i = 0; i < n; i++) {
-        if (s[i] < '0' || s[i] > '9')
-            return false;
-        v = v * 10 + (s[i] - '0');
-        if (v > INT_MAX)
-            return false;
-    }
-    *out = (int)v;
-    return true;
-}
-
-static bool set_beta(struct api_request *r, double b, struct api_error *err)
-{
-    if (!isfinite(b) || b < 0)
-        return api_fail(err, API_CODE_BAD_PARAMETER, "beta must be a finite number >= 0");
-    r->opts.beta = b;
-    return true;
-}
-
-static bool set_clamp(struct api_request *r, double k, struct api_error *err)
-{
-    if (!(k > 0 && k <= 1))
-        return api_fail(err, API_CODE_BAD_PARAMETER, "clamp_factor must be a number in (0, 1]");
-    r->opts.clamp_factor = k;
-    return true;
-}
-
-static bool set_scheme(struct api_request *r, const char *name, struct api_error *err)
-{
-    enum ap_scheme s;
-    if (!ap_scheme_from_name(name, &s))
-        return api_fail(err, API_CODE_BAD_PARAMETER,
-                        "scheme must be one of clamped, anisotropic, conservative, floater, "
-                        "floater1997, uniform");
-    r->opts.scheme = s;
-    return true;
-}
-
-static bool set_grid(struct api_request *r, long rows, long cols, struct api_error *err)
-{
-    if (rows < 2 || cols < 2 || rows > INT_MAX || cols > INT_MAX)
-        return api_fail(err, API_CODE_BAD_PARAMETER,
-                        "grid must be RxC with R >= 2 and C >= 2 (rows x columns)");
-    r->opts.grid_rows = (int)rows;
-    r->opts.grid_cols = (int)cols;
-    return true;
+    free(r->directions);
+    r->directions = NULL;
+    struct api_value *v = &r->value[API_P_DIRECTIONS];
+    free(v->text);
+    v->text = NULL;
+    v->len = 0;
+    v->set = false;
 }
 
 bool api_request_set_param(struct api_request *r, const char *name, const char *value,
-                           struct api_error *err)
+                           unsigned where, struct api_error *err)
 {
-    double x;
     if (!name)
         return api_fail(err, API_CODE_BAD_PARAMETER, "a parameter has no name");
-    if (!value)
-        value = "";
-    if (strcmp(name, "scheme") == 0)
-        return set_scheme(r, value, err);
-    if (strcmp(name, "beta") == 0) {
-        if (!parse_double(value, &x))
-            return api_fail(err, API_CODE_BAD_PARAMETER, "beta must be a finite number >= 0");
-        return set_beta(r, x, err);
-    }
-    if (strcmp(name, "clamp_factor") == 0 || strcmp(name, "clamp-factor") == 0) {
-        if (!parse_double(value, &x))
-            return api_fail(err, API_CODE_BAD_PARAMETER, "clamp_factor must be a number in (0, 1]");
-        return set_clamp(r, x, err);
-    }
-    if (strcmp(name, "corners") == 0) {
-        int c[4];
-        const char *p = value;
-        for (int k = 0; k < 4; k++) {
-            const char *q = p;
-            while (*q && *q != ',')
-                q++;
-            if (!parse_uint(p, (size_t)(q - p), &c[k]) || (k < 3 ? *q != ',' : *q != '\0'))
-                return api_fail(err, API_CODE_BAD_PARAMETER,
-                                "corners must be four non-negative vertex ids \"a,b,c,d\"");
-            p = *q ? q + 1 : q;
-        }
-        memcpy(r->opts.corners, c, sizeof c);
-        r->opts.has_corners = true;
-        return true;
-    }
-    if (strcmp(name, "grid") == 0) {
-        const char *xpos = strpbrk(value, "xX");
-        int rows, cols;
-        if (!xpos || !parse_uint(value, (size_t)(xpos - value), &rows) ||
-            !parse_uint(xpos + 1, strlen(xpos + 1), &cols))
-            return api_fail(err, API_CODE_BAD_PARAMETER,
-                            "grid must be RxC with R >= 2 and C >= 2 (rows x columns)");
-        return set_grid(r, rows, cols, err);
-    }
-    if (strcmp(name, "per_vertex") == 0 || strcmp(name, "per-vertex") == 0) {
-        if (strcmp(value, "1") == 0 || strcmp(value, "true") == 0 || strcmp(value, "") == 0)
-            r->per_vertex = true;
-        else if (strcmp(value, "0") == 0 || strcmp(value, "false") == 0)
-            r->per_vertex = false;
-        else
-            return api_fail(err, API_CODE_BAD_PARAMETER, "per_vertex must be 1, true, 0 or false");
-        return true;
-    }
-    /* The name comes from the client: echo printable ASCII only, so the
-     * detail stays one line of valid UTF-8 in every error document. */
-    char shown[65];
-    size_t n = 0;
-    for (; name[n] && n < sizeof shown - 1; n++)
-        shown[n] = name[n] >= 0x20 && name[n] < 0x7f ? name[n] : '?';
-    shown[n] = '\0';
-    return api_fail(err, API_CODE_BAD_PARAMETER,
-                    "unknown parameter \"%s\" (expected scheme, beta, clamp_factor, corners, "
-                    "grid or per_vertex)",
-                    shown);
+    int id = api_param_find(name, strlen(name), where);
+    if (id < 0)
+        return api_param_unknown(name, where, err);
+    if (id == API_P_DIRECTIONS)
+        drop_directions(r);
+    return api_param_parse_text(id, value, &r->value[id], err);
 }
 
-/* JSON fields: each wrong type names the field and what was expected. */
-static bool json_number(const cJSON *j, const char *field, double *out, struct api_error *err)
+bool api_request_read_mesh(struct api_request *r, const char *text, size_t len, bool obj_only,
+                           struct api_error *err)
 {
-    if (!cJSON_IsNumber(j))
-        return api_fail(err, API_CODE_BAD_PARAMETER, "%s must be a number", field);
-    *out = j->valuedouble;
-    return true;
-}
-
-static bool json_count(const cJSON *j, long *out)
-{
-    if (!cJSON_IsNumber(j) || j->valuedouble != floor(j->valuedouble) || j->valuedouble < 0 ||
-        j->valuedouble > INT_MAX)
+    struct api_mesh m = {0, 0, NULL, NULL};
+    bool ok =
+        obj_only ? api_mesh_read_obj(text, len, &m, err) : api_mesh_read_any(text, len, &m, err);
+    if (!ok)
         return false;
-    *out = (long)j->valuedouble;
+    api_mesh_free(&r->mesh);
+    r->mesh = m;
+    r->have_mesh = true;
     return true;
 }
 
-static bool json_params(struct api_request *r, const cJSON *root, struct api_error *err)
+/* ------------------------------------------------------------ JSON */
+
+/* The data members: the mesh (an object, or OBJ text) and the directions
+ * (parsed now when the mesh is known, else kept as text for finish). */
+static bool json_mesh(struct api_request *r, const cJSON *jm, const cJSON *jo,
+                      struct api_error *err)
 {
-    const cJSON *j;
-    double x = 0;
-    if ((j = cJSON_GetObjectItemCaseSensitive(root, "scheme"))) {
-        if (!cJSON_IsString(j))
-            return api_fail(err, API_CODE_BAD_PARAMETER, "scheme must be a string");
-        if (!set_scheme(r, j->valuestring, err))
-            return false;
+    if (jm && jo)
+        return api_fail(err, API_CODE_BAD_PARAMETER, "give either mesh or obj, not both");
+    if (jo) {
+        if (!cJSON_IsString(jo))
+            return api_fail(err, API_CODE_BAD_PARAMETER, "obj: expected a string of OBJ text");
+        return api_request_read_mesh(r, jo->valuestring, strlen(jo->valuestring), true, err);
     }
-    if ((j = cJSON_GetObjectItemCaseSensitive(root, "beta")))
-        if (!json_number(j, "beta", &x, err) || !set_beta(r, x, err))
-            return false;
-    if ((j = cJSON_GetObjectItemCaseSensitive(root, "clamp_factor")))
-        if (!json_number(j, "clamp_factor", &x, err) || !set_clamp(r, x, err))
-            return false;
-    if ((j = cJSON_GetObjectItemCaseSensitive(root, "corners"))) {
-        long c[4];
-        if (cJSON_IsString(j)) {
-            if (!api_request_set_param(r, "corners", j->valuestring, err))
-                return false;
-            goto corners_done;
-        }
-        const cJSON *e = cJSON_IsArray(j) && cJSON_GetArraySize(j) == 4 ? j->child : NULL;
-        for (int k = 0; k < 4; k++, e = e ? e->next : NULL)
-            if (!e || !json_count(e, &c[k]))
-                return api_fail(err, API_CODE_BAD_PARAMETER,
-                                "corners must be an array of four non-negative vertex ids");
-        for (int k = 0; k < 4; k++)
-            r->opts.corners[k] = (int)c[k];
-        r->opts.has_corners = true;
-    }
-corners_done:
-    if ((j = cJSON_GetObjectItemCaseSensitive(root, "grid")) && !cJSON_IsNull(j)) {
-        long rc[2];
-        if (cJSON_IsString(j)) {
-            if (!api_request_set_param(r, "grid", j->valuestring, err))
-                return false;
-        } else if (!cJSON_IsArray(j) || cJSON_GetArraySize(j) != 2 ||
-                   !json_count(j->child, &rc[0]) || !json_count(j->child->next, &rc[1]))
-            return api_fail(err, API_CODE_BAD_PARAMETER,
-                            "grid must be an array [rows, cols] of integers >= 2");
-        else if (!set_grid(r, rc[0], rc[1], err))
-            return false;
-    }
-    if ((j = cJSON_GetObjectItemCaseSensitive(root, "per_vertex"))) {
-        if (!cJSON_IsBool(j))
-            return api_fail(err, API_CODE_BAD_PARAMETER, "per_vertex must be true or false");
-        r->per_vertex = cJSON_IsTrue(j);
-    }
+    struct api_mesh m = {0, 0, NULL, NULL};
+    if (!api_mesh_from_cjson(jm, "mesh", &m, err))
+        return false;
+    api_mesh_free(&r->mesh);
+    r->mesh = m;
+    r->have_mesh = true;
     return true;
+}
+
+static bool json_directions(struct api_request *r, const cJSON *jd, struct api_error *err)
+{
+    drop_directions(r);
+    if (cJSON_IsNull(jd))
+        return true;
+    if (r->have_mesh)
+        return api_directions_from_cjson(jd, "directions", r->mesh.nf, &r->directions, err);
+    /* No mesh yet (a multipart "params" part): keep the text for finish. */
+    if (!cJSON_IsArray(jd))
+        return api_fail(err, API_CODE_MALFORMED_DIRECTIONS,
+                        "directions: expected an array of [x, y, z] vectors");
+    struct api_value *v = &r->value[API_P_DIRECTIONS];
+    v->text = cJSON_PrintUnformatted(jd);
+    if (!v->text)
+        return api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory keeping the directions");
+    v->len = strlen(v->text);
+    v->set = true;
+    return true;
+}
+
+/* Every member of the document: typed rows first, data members after, so
+ * the directions meet the mesh whatever the members' order. */
+static bool json_members(struct api_request *r, const cJSON *root, struct api_error *err)
+{
+    const cJSON *jm = NULL, *jo = NULL, *jd = NULL;
+    bool seen[API_P_COUNT] = {false};
+    for (const cJSON *j = root->child; j; j = j->next) {
+        int id = api_param_find(j->string, strlen(j->string), API_IN_JSON);
+        if (id < 0)
+            return api_param_unknown(j->string, API_IN_JSON, err);
+        if (seen[id]) /* RFC 8259 leaves duplicates to the reader: refuse, do not guess */
+            return api_fail(err, API_CODE_MALFORMED_JSON, "member \"%s\" appears twice",
+                            api_params[id].name);
+        seen[id] = true;
+        if (id == API_P_MESH)
+            jm = j;
+        else if (id == API_P_OBJ)
+            jo = j;
+        else if (id == API_P_DIRECTIONS)
+            jd = j;
+        else if (!api_param_parse_json(id, j, &r->value[id], err))
+            return false;
+    }
+    if ((jm || jo) && !json_mesh(r, jm, jo, err))
+        return false;
+    return !jd || json_directions(r, jd, err);
 }
 
 bool api_request_from_json(struct api_request *r, const char *body, size_t len,
                            struct api_error *err)
 {
-    const char *at = NULL; /* not cJSON_GetErrorPtr(): that is a global */
-    cJSON *root = cJSON_ParseWithLengthOpts(body, len, &at, 0);
+    cJSON *root = api_json_parse(body, len, API_CODE_MALFORMED_JSON, "the request body", err);
     bool ok = false;
     if (!root)
-        return api_fail(err, API_CODE_MALFORMED_JSON,
-                        "the request body is not valid JSON (near byte %ld)",
-                        at && at >= body ? (long)(at - body) : -1L);
-    if (!cJSON_IsObject(root)) {
+        return false;
+    if (!cJSON_IsObject(root))
         api_fail(err, API_CODE_MALFORMED_JSON, "the request body must be a JSON object");
-        goto cleanup_root;
-    }
-    if (!json_params(r, root, err))
-        goto cleanup_root;
-    const cJSON *jm = cJSON_GetObjectItemCaseSensitive(root, "mesh");
-    const cJSON *jo = cJSON_GetObjectItemCaseSensitive(root, "obj");
-    if (jm && jo) {
-        api_fail(err, API_CODE_BAD_PARAMETER, "give either mesh or obj, not both");
-        goto cleanup_root;
-    }
-    if (jm || jo) {
-        struct api_mesh m = {0, 0, NULL, NULL};
-        if (jo && !cJSON_IsString(jo)) {
-            api_fail(err, API_CODE_BAD_PARAMETER, "obj must be a string holding OBJ text");
-            goto cleanup_root;
-        }
-        if (jo ? !api_mesh_read_obj(jo->valuestring, strlen(jo->valuestring), &m, err)
-               : !api_mesh_from_cjson(jm, "mesh", &m, err))
-            goto cleanup_root;
-        api_mesh_free(&r->mesh);
-        r->mesh = m;
-        r->have_mesh = true;
-    }
-    const cJSON *jd = cJSON_GetObjectItemCaseSensitive(root, "directions");
-    if (jd && !cJSON_IsNull(jd)) {
-        free(r->directions);
-        r->directions = NULL;
-        free(r->directions_text);
-        r->directions_text = NULL;
-        if (r->have_mesh) {
-            if (!api_directions_from_cjson(jd, "directions", r->mesh.nf, &r->directions, err))
-                goto cleanup_root;
-        } else {
-            /* No mesh yet (a multipart "params" part): keep the text for finish. */
-            if (!cJSON_IsArray(jd)) {
-                api_fail(err, API_CODE_MALFORMED_DIRECTIONS,
-                         "directions is not an array of [x, y, z] vectors");
-                goto cleanup_root;
-            }
-            r->directions_text = cJSON_PrintUnformatted(jd);
-            if (!r->directions_text) {
-                api_fail(err, API_CODE_INTERNAL, "out of memory keeping the directions");
-                goto cleanup_root;
-            }
-            r->directions_len = strlen(r->directions_text);
-        }
-    }
-    ok = true;
-cleanup_root:
+    else
+        ok = json_members(r, root, err);
     cJSON_Delete(root);
     return ok;
 }
 
-bool api_request_finish(struct api_request *r, const struct api_limits *lim, struct api_error *err)
+/* ------------------------------------------------------------ finish */
+
+static bool check_limits(const struct api_request *r, const struct api_limits *lim,
+                         struct api_error *err)
 {
-    if (!r->have_mesh)
-        return api_fail(err, API_CODE_MISSING_MESH,
-                        "the request has no mesh (send mesh or obj, or a mesh part)");
-    if (lim && lim->max_vertices > 0 && r->mesh.nv > lim->max_vertices)
+    const struct api_value *g = &r->value[API_P_GRID];
+    if (lim->max_vertices > 0 && r->mesh.nv > lim->max_vertices)
         return api_fail(err, API_CODE_TOO_MANY_VERTICES,
                         "the mesh has %d vertices, the limit is %ld", r->mesh.nv,
                         lim->max_vertices);
-    if (lim && r->opts.grid_rows > 0 &&
-        ((lim->max_grid_rows > 0 && r->opts.grid_rows > lim->max_grid_rows) ||
-         (lim->max_grid_cols > 0 && r->opts.grid_cols > lim->max_grid_cols)))
+    if (g->set && ((lim->max_grid_rows > 0 && g->ids[0] > lim->max_grid_rows) ||
+                   (lim->max_grid_cols > 0 && g->ids[1] > lim->max_grid_cols)))
         return api_fail(err, API_CODE_GRID_TOO_LARGE, "grid %dx%d is over the limit %dx%d",
-                        r->opts.grid_rows, r->opts.grid_cols, lim->max_grid_rows,
-                        lim->max_grid_cols);
-    if (r->directions_text) {
-        double *d = NULL;
-        if (!api_directions_read(r->directions_text, r->directions_len, r->mesh.nf, &d, err))
-            return false;
-        free(r->directions);
-        r->directions = d;
-        free(r->directions_text);
-        r->directions_text = NULL;
-        r->directions_len = 0;
-    }
+                        g->ids[0], g->ids[1], lim->max_grid_rows, lim->max_grid_cols);
+    return true;
+}
+
+/* The core's options from the parameter values. */
+static void build_options(struct api_request *r)
+{
+    const struct api_value *v = r->value;
+    ap_options_init(&r->opts);
+    r->opts.scheme = (enum ap_scheme)v[API_P_SCHEME].index;
+    r->opts.beta = v[API_P_BETA].num;
+    r->opts.clamp_factor = v[API_P_CLAMP_FACTOR].num;
     r->opts.directions = r->directions;
+    r->opts.has_corners = v[API_P_CORNERS].set;
+    memcpy(r->opts.corners, v[API_P_CORNERS].ids, sizeof r->opts.corners);
+    if (v[API_P_GRID].set) {
+        r->opts.grid_rows = v[API_P_GRID].ids[0];
+        r->opts.grid_cols = v[API_P_GRID].ids[1];
+    }
+}
+
+bool api_request_finish(struct api_request *r, const struct api_limits *lim, struct api_error *err)
+{
+    struct api_value *d = &r->value[API_P_DIRECTIONS];
+    struct ap_error core;
+    if (!r->have_mesh)
+        return api_fail(err, API_CODE_MISSING_MESH,
+                        "the request has no mesh (send mesh or obj, or a mesh part)");
+    if (lim && !check_limits(r, lim, err))
+        return false;
+    if (d->text) {
+        double *h = NULL;
+        if (!api_directions_read(d->text, d->len, r->mesh.nf, &h, err))
+            return false;
+        drop_directions(r);
+        r->directions = h;
+    }
+    build_options(r);
+    struct ap_mesh view = api_mesh_view(&r->mesh);
+    if (ap_options_check(&view, &r->opts, &core) != AP_OK)
+        return api_fail_core(err, &core);
     return true;
 }

@@ -1,51 +1,62 @@
 /*
- * request.h -- a parameterization request, however it arrived (CLI flags,
- * JSON body, query string, multipart fields), validated once here.
+ * request.h -- a parameterization request, however it arrived (CLI options,
+ * a JSON document, the query string, multipart fields): the mesh, the raw
+ * data parameters and one value per row of the parameter table
+ * (api/params.h), validated once here so every front end accepts and
+ * refuses exactly the same things.
  */
 #ifndef API_REQUEST_H
 #define API_REQUEST_H
 
-#include "api/buf.h"
 #include "api/error.h"
 #include "api/mesh_io.h"
+#include "api/params.h"
 #include "core/ap.h"
 
+/* Limits of the front end (the daemon's --max-* settings). */
 struct api_limits {
     long max_vertices;                /* 0 = unlimited */
     int max_grid_rows, max_grid_cols; /* 0 = unlimited */
 };
 
 struct api_request {
-    struct api_mesh mesh;  /* owned */
-    double *directions;    /* owned, 3*nf, or NULL */
-    char *directions_text; /* owned raw text to parse once nf is known, or NULL */
-    size_t directions_len;
-    struct ap_options opts; /* opts.directions points at directions */
-    bool per_vertex;
+    struct api_mesh mesh; /* owned */
     bool have_mesh;
+    double *directions;                  /* owned, 3*nf once finished, or NULL */
+    struct api_value value[API_P_COUNT]; /* per parameter row */
+    struct ap_options opts;              /* built by api_request_finish() */
 };
 
 void api_request_init(struct api_request *r);
 void api_request_free(struct api_request *r);
 
-/* Sets one named parameter from its text form, as the CLI, the query string
- * and multipart fields give it: scheme, beta, clamp_factor (also
- * clamp-factor), corners ("a,b,c,d"), grid ("RxC"), per_vertex
- * ("1"/"true"/"0"/"false"). Unknown names are API_CODE_BAD_PARAMETER. */
+/* Sets the parameter named name from its text form, as interface `where`
+ * (API_IN_CLI, API_IN_QUERY or API_IN_FORM) gives it. Unknown names and bad
+ * values are API_CODE_BAD_PARAMETER naming the parameter. Data parameters
+ * (mesh, directions) keep their text for api_request_finish(). */
 bool api_request_set_param(struct api_request *r, const char *name, const char *value,
+                           unsigned where, struct api_error *err);
+
+/* Reads a mesh in any format (OBJ, OFF, JSON by content; obj_only: OBJ)
+ * into r, replacing an earlier one. */
+bool api_request_read_mesh(struct api_request *r, const char *text, size_t len, bool obj_only,
                            struct api_error *err);
 
-/* Parses a JSON request body: {"mesh": {...}} or {"obj": "..."}, plus the
- * optional directions, beta, scheme, clamp_factor, corners, grid [rows, cols],
- * per_vertex. Field errors name the field. */
+/* Parses a JSON request document: {"mesh": {...}} or {"obj": "..."} and the
+ * parameters of the rows that take JSON. Members not in the table are
+ * refused; errors name the member. */
 bool api_request_from_json(struct api_request *r, const char *body, size_t len,
                            struct api_error *err);
 
-/* Final checks after all parts are in: a mesh is present, directions parse
- * and match the face count, limits hold. Sets opts.directions. */
+/* Final checks after every part is in: a mesh is present, the limits hold,
+ * the directions parse and match the face count; then builds r->opts from
+ * the values and checks them with ap_options_check(). */
 bool api_request_finish(struct api_request *r, const struct api_limits *lim, struct api_error *err);
 
-/* The result document (see README): identical for the CLI and the daemon. */
-void api_result_json(const struct ap_result *res, bool per_vertex, struct api_buf *out);
+/* The value of a parameter, as the code that uses it reads it. */
+static inline const struct api_value *api_request_value(const struct api_request *r, int id)
+{
+    return &r->value[id];
+}
 
 #endif

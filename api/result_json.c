@@ -1,7 +1,7 @@
 /*
- * result_json.c -- the result document (issue 2 §4), identical for the CLI
- * and the daemon. Field names, nesting and order follow the issue; extra
- * fields come after the required ones of each object.
+ * result_json.c -- the result document (README "The result document"),
+ * identical for the CLI and the daemon: one function per section, in the
+ * document's order.
  *
  * Written by hand, streaming into an api_buf: a cJSON tree of a 1M-vertex
  * result would hold millions of nodes (~64 bytes each plus a printed copy),
@@ -10,7 +10,7 @@
  * Symbols: beta_max = β_max(v̄), beta_eff = β_eff(v̄) = min(β, κ β_max)
  * [G §3.2]; ids are 0-based; non-finite numbers print as null.
  */
-#include "api/request.h"
+#include "api/result_json.h"
 
 #include <stdint.h>
 
@@ -96,11 +96,8 @@ static void histogram(struct api_buf *b, const struct ap_stats *s)
     api_buf_append(b, "]", 1);
 }
 
-void api_result_json(const struct ap_result *res, bool per_vertex, struct api_buf *out)
+static void header(struct api_buf *out, const struct ap_result *res, size_t nv)
 {
-    size_t nv = res->nv > 0 ? (size_t)res->nv : 0;
-    size_t ns = res->grid.rows > 0 ? (size_t)res->grid.rows * (size_t)res->grid.cols : 0;
-    api_buf_reserve(out, nv * (per_vertex ? 82 : 42) + ns * 120 + 4096);
     api_buf_puts(out, "{\"scheme\":");
     api_buf_json_string(out, ap_scheme_name(res->scheme));
     num(out, ",\"beta\":", res->beta);
@@ -113,7 +110,11 @@ void api_result_json(const struct ap_result *res, bool per_vertex, struct api_bu
     ints(out, res->corners, 4);
     key(out, ",\"uv\":");
     tuples(out, res->uv, res->uv ? nv : 0, 2);
+}
 
+/* β_max and β_eff: statistics, then the per-vertex arrays when asked. */
+static void betas(struct api_buf *out, const struct ap_result *res, size_t nv, bool per_vertex)
+{
     const struct ap_stats *bm = &res->beta_max_stats;
     num(out, ",\"beta_max\":{\"min\":", bm->min);
     num(out, ",\"median\":", bm->median);
@@ -139,7 +140,10 @@ void api_result_json(const struct ap_result *res, bool per_vertex, struct api_bu
     num(out, ",\"mean\":", be->mean);
     integer(out, ",\"count\":", be->count);
     integer(out, ",\"clamped\":", be->clamped);
+}
 
+static void validity_and_distortion(struct api_buf *out, const struct ap_result *res)
+{
     const struct ap_validity *va = &res->validity;
     integer(out, "},\"validity\":{\"flipped\":", va->flipped);
     integer(out, ",\"degenerate\":", va->degenerate);
@@ -157,7 +161,10 @@ void api_result_json(const struct ap_result *res, bool per_vertex, struct api_bu
     num(out, ",\"angle_max\":", di->angle_max);
     num(out, ",\"area_max\":", di->area_max);
     num(out, ",\"along_field\":", di->along_field); /* NaN without a field -> null */
+}
 
+static void solver_grid_timing(struct api_buf *out, const struct ap_result *res, size_t ns)
+{
     key(out, "},\"solver\":{\"name\":");
     api_buf_json_string(out, res->solver_name ? res->solver_name : "");
     num(out, ",\"residual\":", res->residual);
@@ -183,5 +190,16 @@ void api_result_json(const struct ap_result *res, bool per_vertex, struct api_bu
     num(out, ",\"solve\":", t->solve);
     num(out, ",\"remesh\":", t->remesh);
     num(out, ",\"total\":", t->total);
+}
+
+void api_result_json(const struct ap_result *res, bool per_vertex, struct api_buf *out)
+{
+    size_t nv = res->nv > 0 ? (size_t)res->nv : 0;
+    size_t ns = res->grid.rows > 0 ? (size_t)res->grid.rows * (size_t)res->grid.cols : 0;
+    api_buf_reserve(out, nv * (per_vertex ? 82 : 42) + ns * 120 + 4096);
+    header(out, res, nv);
+    betas(out, res, nv, per_vertex);
+    validity_and_distortion(out, res);
+    solver_grid_timing(out, res, ns);
     api_buf_puts(out, "}}\n");
 }

@@ -22,6 +22,15 @@ static inline bool api_is_blank(char c)
     return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
 }
 
+/* p past a UTF-8 byte order mark at p, if there is one. */
+static inline const char *api_skip_bom(const char *p, const char *end)
+{
+    return end - p >= 3 && (unsigned char)p[0] == 0xEF && (unsigned char)p[1] == 0xBB &&
+                   (unsigned char)p[2] == 0xBF
+               ? p + 3
+               : p;
+}
+
 /* A growable array of T; returns false when out of memory or over max. */
 bool api_grow(void **arr, size_t *cap, size_t need, size_t elem);
 

@@ -1,0 +1,125 @@
+/*
+ * output.c -- the output formats (see output.h) and content negotiation.
+ *
+ * Negotiation, for a daemon that answers one representation per request:
+ * - ?output=W picks the rows whose `what` is W; the first whose media type
+ *   the Accept header admits wins.
+ * - Without ?output=, an Accept header that names a row's media type
+ *   exactly (model/obj) asks for that row (the first row of that type);
+ *   otherwise the document, if Accept admits application/json.
+ * A media range admits a type when it is equal, "*\/\*", or "type/\*";
+ * application/problem+json admits the document too (a client that asks for
+ * errors only still gets an answer). Quality values are not weighed.
+ */
+#include "api/output.h"
+
+#include <ctype.h>
+#include <string.h>
+
+#include "api/mesh_io.h"
+#include "api/result_json.h"
+
+static void render_document(const struct api_request *r, const struct api_solution *s,
+                            struct api_buf *out)
+{
+    api_result_json(&s->res, api_request_value(r, API_P_PER_VERTEX)->flag, out);
+}
+
+static void render_mesh_obj(const struct api_request *r, const struct api_solution *s,
+                            struct api_buf *out)
+{
+    (void)r;
+    api_obj_write_uv(&s->mesh, s->res.uv, out);
+}
+
+static void render_grid_obj(const struct api_request *r, const struct api_solution *s,
+                            struct api_buf *out)
+{
+    (void)r;
+    api_obj_write_grid(&s->res.grid, out);
+}
+
+const struct api_output_format api_output_formats[] = {
+    {"json", "application/json", API_P_OUT_JSON, false, render_document},
+    {"mesh", "model/obj", API_P_OUT_OBJ, false, render_mesh_obj},
+    {"grid", "model/obj", API_P_OUT_GRID_OBJ, true, render_grid_obj},
+};
+const int api_output_format_count = (int)(sizeof api_output_formats / sizeof api_output_formats[0]);
+
+const char *const api_output_names[] = {"json", "obj", "mesh", "grid", NULL};
+static const char *const output_what[] = {"json", "mesh", "mesh", "grid"};
+
+/* The media type of an Accept element, lower-cased, without parameters. */
+static const char *media_range(const char *p, char *out, size_t n)
+{
+    size_t k = 0;
+    while (*p == ' ' || *p == '\t')
+        p++;
+    for (; *p && *p != ';' && *p != ',' && k + 1 < n; p++)
+        if (*p != ' ' && *p != '\t')
+            out[k++] = (char)tolower((unsigned char)*p);
+    out[k] = '\0';
+    p = strchr(p, ',');
+    return p ? p + 1 : NULL;
+}
+
+static bool range_admits(const char *range, const char *type)
+{
+    size_t slash = strcspn(type, "/");
+    if (!strcmp(range, type) || !strcmp(range, "*/*"))
+        return true;
+    if (!strcmp(type, "application/json") && !strcmp(range, "application/problem+json"))
+        return true;
+    return strlen(range) == slash + 2 && !strncmp(range, type, slash + 1) &&
+           range[slash + 1] == '*';
+}
+
+/* Whether accept admits type (exact: only an equal range counts). */
+static bool accepts(const char *accept, const char *type, bool exact)
+{
+    if (!accept || !*accept)
+        return !exact;
+    for (const char *p = accept; p && *p;) {
+        char range[96];
+        p = media_range(p, range, sizeof range);
+        if (exact ? !strcmp(range, type) : range_admits(range, type))
+            return true;
+    }
+    return false;
+}
+
+int api_output_negotiate(int output, const char *accept, struct api_error *err)
+{
+    const char *what = output >= 0 ? output_what[output] : NULL;
+    for (int f = 1; !what && f < api_output_format_count; f++)
+        if (accepts(accept, api_output_formats[f].media_type, true))
+            return f;
+    if (!what)
+        what = api_output_formats[API_FORMAT_DOCUMENT].what;
+    for (int f = 0; f < api_output_format_count; f++)
+        if (!strcmp(api_output_formats[f].what, what) &&
+            accepts(accept, api_output_formats[f].media_type, false))
+            return f;
+    api_fail(err, API_CODE_NOT_ACCEPTABLE, "Accept '%s' admits no representation of output=%s",
+             accept ? accept : "", what);
+    return -1;
+}
+
+bool api_output_check(int format, const struct api_request *r, struct api_error *err)
+{
+    const struct api_output_format *f = &api_output_formats[format];
+    if (f->needs_grid && !api_request_value(r, API_P_GRID)->set)
+        return api_fail(err, API_CODE_BAD_PARAMETER,
+                        "the %s output needs the grid parameter (grid=RxC, --grid RxC)", f->what);
+    return true;
+}
+
+bool api_render(int format, const struct api_request *r, const struct api_solution *s,
+                struct api_buf *out, struct api_error *err)
+{
+    api_output_formats[format].render(r, s, out);
+    if (out->failed)
+        return api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory writing the %s answer",
+                        api_output_formats[format].what);
+    return true;
+}

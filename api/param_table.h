@@ -1,0 +1,45 @@
+/*
+ * param_table.h -- THE table of request parameters: one API_PARAM row each,
+ * included by api/params.h (the ids) and api/params.c (the rows). No include
+ * guard: it is read once per expansion of API_PARAM.
+ *
+ * Bounds of engine options come from core/ap.h (AP_*), which
+ * ap_options_check() uses too. [G] = Guskov's paper, [N] = docs/conventions.md.
+ */
+API_PARAM(SCHEME, .name = "scheme", .type = API_T_ENUM, .where = API_IN_ALL,
+          .choices = ap_scheme_names, .def = "clamped", .metavar = "NAME",
+          .help = "clamped: [G 3.2], beta clamped per vertex, bijective; anisotropic: [G 3.1] "
+                  "unclamped, may flip; conservative: split corners only; floater: [G eq. 3]; "
+                  "floater1997: Floater's average; uniform: the umbrella")
+API_PARAM(BETA, .name = "beta", .type = API_T_NUMBER, .where = API_IN_ALL, .lo = AP_BETA_MIN,
+          .hi = INFINITY, .def = "0", .metavar = "B",
+          .help = "weight of the stretch term [G 3.1]; 0 gives floater")
+API_PARAM(CLAMP_FACTOR, .name = "clamp_factor", .type = API_T_NUMBER, .where = API_IN_ALL,
+          .lo = AP_CLAMP_FACTOR_MIN, .lo_open = true, .hi = AP_CLAMP_FACTOR_MAX, .def = "0.9",
+          .metavar = "K", .help = "kappa: clamped uses beta_eff = min(beta, kappa beta_max) [N]")
+API_PARAM(DIRECTIONS, .name = "directions", .type = API_T_VECTORS, .where = API_IN_ALL,
+          .metavar = "FILE",
+          .help = "one x y z vector per face, in face order (its length matters, its sign not)")
+API_PARAM(CORNERS, .name = "corners", .type = API_T_IDS4, .where = API_IN_ALL, .metavar = "a,b,c,d",
+          .help = "0-based boundary vertex ids, in boundary order, for the corners (0,0), (1,0), "
+                  "(1,1), (0,1)")
+API_PARAM(GRID, .name = "grid", .type = API_T_GRID, .where = API_IN_ALL, .lo = AP_GRID_MIN,
+          .hi = INT_MAX, .metavar = "RxC", .help = "remeshed grid of R rows and C columns")
+API_PARAM(PER_VERTEX, .name = "per_vertex", .type = API_T_BOOL, .where = API_IN_ALL, .def = "false",
+          .help = "add per-vertex beta_max and beta_eff arrays to the document")
+API_PARAM(MESH, .name = "mesh", .type = API_T_MESH, .where = API_IN_FORM | API_IN_JSON,
+          .help = "the mesh: OBJ, OFF or JSON, recognised by content")
+API_PARAM(OBJ, .name = "obj", .type = API_T_OBJ, .where = API_IN_JSON,
+          .help = "the mesh as OBJ text (instead of mesh)")
+API_PARAM(PARAMS, .name = "params", .type = API_T_TEXT, .where = API_IN_FORM,
+          .help = "a JSON document of parameters, as the JSON body takes them")
+API_PARAM(OUTPUT, .name = "output", .type = API_T_ENUM, .where = API_IN_QUERY,
+          .choices = api_output_names, .def = "json",
+          .help = "what to answer: json (the document), obj or mesh (the input mesh with its "
+                  "UVs), grid (the remeshed grid as a quad mesh)")
+API_PARAM(OUT_JSON, .name = "out_json", .type = API_T_TEXT, .where = API_IN_CLI, .metavar = "FILE",
+          .help = "write the JSON document here (default: standard output)")
+API_PARAM(OUT_OBJ, .name = "out_obj", .type = API_T_TEXT, .where = API_IN_CLI, .metavar = "FILE",
+          .help = "write the input mesh with its UVs (vt lines, f v/vt)")
+API_PARAM(OUT_GRID_OBJ, .name = "out_grid_obj", .type = API_T_TEXT, .where = API_IN_CLI,
+          .metavar = "FILE", .help = "write the remeshed grid as an OBJ quad mesh (needs --grid)")

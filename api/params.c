@@ -1,0 +1,342 @@
+/*
+ * params.c -- the parameter rows (api/param_table.h) and their parsing from
+ * text and JSON. Every message is built from the row: its name, and what its
+ * type and bounds expect (describe_expected), so the CLI, the query string,
+ * multipart fields and the JSON document refuse alike and say the same.
+ */
+#include "api/params.h"
+
+#include <assert.h>
+#include <cjson/cJSON.h>
+#include <limits.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "api/output.h"
+#include "core/ap.h"
+
+const struct api_param api_params[API_P_COUNT] = {
+#define API_PARAM(id, ...) [API_P_##id] = {__VA_ARGS__},
+#include "api/param_table.h"
+#undef API_PARAM
+};
+
+/* name == s[0, len) with '-' matching '_' when dashes are allowed. */
+static bool name_is(const char *name, const char *s, size_t len, bool dashes)
+{
+    size_t i = 0;
+    for (; i < len && name[i]; i++)
+        if (s[i] != name[i] && !(dashes && s[i] == '-' && name[i] == '_'))
+            return false;
+    return i == len && name[i] == '\0';
+}
+
+int api_param_find(const char *name, size_t len, unsigned where)
+{
+    bool dashes = (where & API_IN_JSON) == 0; /* JSON members are spelled exactly */
+    for (int id = 0; id < API_P_COUNT; id++)
+        if ((api_params[id].where & where) && name_is(api_params[id].name, name, len, dashes))
+            return id;
+    return -1;
+}
+
+/* ------------------------------------------------------------ messages */
+
+static void bound_text(struct api_buf *b, const struct api_param *p)
+{
+    if (p->type == API_T_GRID) {
+        api_buf_printf(b, "RxC with R, C >= %g (rows x columns)", p->lo);
+        return;
+    }
+    api_buf_puts(b, "a finite number");
+    if (isfinite(p->lo) && isfinite(p->hi))
+        api_buf_printf(b, " in %c%g, %g%c", p->lo_open ? '(' : '[', p->lo, p->hi,
+                       p->hi_open ? ')' : ']');
+    else if (isfinite(p->lo))
+        api_buf_printf(b, " %s %g", p->lo_open ? ">" : ">=", p->lo);
+    else if (isfinite(p->hi))
+        api_buf_printf(b, " %s %g", p->hi_open ? "<" : "<=", p->hi);
+}
+
+void api_param_describe(int id, struct api_buf *b)
+{
+    const struct api_param *p = &api_params[id];
+    switch (p->type) {
+    case API_T_ENUM:
+        api_buf_puts(b, "one of ");
+        for (int i = 0; p->choices[i]; i++)
+            api_buf_printf(b, "%s%s",
+                           i == 0              ? ""
+                           : p->choices[i + 1] ? ", "
+                                               : " or ",
+                           p->choices[i]);
+        break;
+    case API_T_NUMBER:
+    case API_T_GRID:
+        bound_text(b, p);
+        break;
+    case API_T_BOOL:
+        api_buf_puts(b, "1, true, 0 or false");
+        break;
+    case API_T_IDS4:
+        api_buf_puts(b, "four non-negative vertex ids \"a,b,c,d\"");
+        break;
+    default:
+        api_buf_puts(b, "text");
+        break;
+    }
+}
+
+/* Fails with "NAME: expected ..., got ..." (got omitted when NULL). */
+static bool fail_expected(int id, const char *got, struct api_error *err)
+{
+    struct api_buf b;
+    api_buf_init(&b);
+    api_param_describe(id, &b);
+    char shown[48];
+    size_t n = 0;
+    for (; got && got[n] && n < sizeof shown - 1; n++)
+        shown[n] = got[n] >= 0x20 && got[n] < 0x7f ? got[n] : '?';
+    shown[n] = '\0';
+    api_fail(err, API_CODE_BAD_PARAMETER, "%s: expected %s%s%s%s", api_params[id].name,
+             b.data ? b.data : "a valid value", got ? ", got \"" : "", shown,
+             got ? (got[n] ? "...\"" : "\"") : "");
+    api_buf_free(&b);
+    return false;
+}
+
+bool api_param_unknown(const char *name, unsigned where, struct api_error *err)
+{
+    char shown[65];
+    size_t n = 0;
+    struct api_buf b;
+    for (; name && name[n] && n < sizeof shown - 1; n++)
+        shown[n] = name[n] >= 0x20 && name[n] < 0x7f ? name[n] : '?';
+    shown[n] = '\0';
+    api_buf_init(&b);
+    for (int id = 0, k = 0; id < API_P_COUNT; id++)
+        if (api_params[id].where & where)
+            api_buf_printf(&b, "%s%s", k++ ? ", " : "", api_params[id].name);
+    api_fail(err, API_CODE_BAD_PARAMETER, "unknown parameter \"%s\" (expected one of %s)", shown,
+             b.data ? b.data : "none");
+    api_buf_free(&b);
+    return false;
+}
+
+/* ------------------------------------------------------------ parsing */
+
+/* A non-negative decimal int, the whole of [s, s+n). */
+static bool parse_uint(const char *s, size_t n, int *out)
+{
+    long v = 0;
+    if (n == 0)
+        return false;
+    for (size_t i = 0; i < n; i++) {
+        if (s[i] < '0' || s[i] > '9')
+            return false;
+        v = v * 10 + (s[i] - '0');
+        if (v > INT_MAX)
+            return false;
+    }
+    *out = (int)v;
+    return true;
+}
+
+static bool in_bounds(const struct api_param *p, double x)
+{
+    return isfinite(x) && (p->lo_open ? x > p->lo : x >= p->lo) &&
+           (p->hi_open ? x < p->hi : x <= p->hi);
+}
+
+static bool parse_number(const struct api_param *p, const char *s, double *out)
+{
+    char *end;
+    if (!*s)
+        return false;
+    double x = strtod(s, &end);
+    if (*end != '\0' || !in_bounds(p, x))
+        return false;
+    *out = x;
+    return true;
+}
+
+static bool parse_enum(const struct api_param *p, const char *s, int *out)
+{
+    for (int i = 0; p->choices[i]; i++) {
+        if (strcmp(s, p->choices[i]) == 0) {
+            *out = i;
+            return true;
+        }
+    }
+    return false;
+}
+
+static bool parse_bool(const char *s, bool *out)
+{
+    if (!strcmp(s, "1") || !strcmp(s, "true") || !*s)
+        *out = true;
+    else if (!strcmp(s, "0") || !strcmp(s, "false"))
+        *out = false;
+    else
+        return false;
+    return true;
+}
+
+/* "RxC" (or "RXC") with both sides within the row's bounds. */
+static bool parse_grid(const struct api_param *p, const char *s, int rc[2])
+{
+    const char *x = strpbrk(s, "xX");
+    if (!x || !parse_uint(s, (size_t)(x - s), &rc[0]) || !parse_uint(x + 1, strlen(x + 1), &rc[1]))
+        return false;
+    return in_bounds(p, rc[0]) && in_bounds(p, rc[1]);
+}
+
+/* "a,b,c,d": four non-negative ints. */
+static bool parse_ids4(const char *s, int ids[4])
+{
+    for (int k = 0; k < 4; k++) {
+        const char *q = s;
+        while (*q && *q != ',')
+            q++;
+        if (!parse_uint(s, (size_t)(q - s), &ids[k]) || (k < 3 ? *q != ',' : *q != '\0'))
+            return false;
+        s = *q ? q + 1 : q;
+    }
+    return true;
+}
+
+static bool set_text(struct api_value *v, const char *text, size_t len)
+{
+    char *t = malloc(len + 1);
+    if (!t)
+        return false;
+    memcpy(t, text, len);
+    t[len] = '\0';
+    free(v->text);
+    v->text = t;
+    v->len = len;
+    v->set = true;
+    return true;
+}
+
+bool api_param_parse_text(int id, const char *text, struct api_value *v, struct api_error *err)
+{
+    const struct api_param *p = &api_params[id];
+    struct api_value x = *v;
+    bool ok;
+    if (!text)
+        text = "";
+    switch (p->type) {
+    case API_T_ENUM:
+        ok = parse_enum(p, text, &x.index);
+        break;
+    case API_T_NUMBER:
+        ok = parse_number(p, text, &x.num);
+        break;
+    case API_T_BOOL:
+        ok = parse_bool(text, &x.flag);
+        break;
+    case API_T_GRID:
+        ok = parse_grid(p, text, x.ids);
+        break;
+    case API_T_IDS4:
+        ok = parse_ids4(text, x.ids);
+        break;
+    default: /* text and data parameters keep their bytes */
+        if (!set_text(v, text, strlen(text)))
+            return api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory keeping %s", p->name);
+        return true;
+    }
+    if (!ok)
+        return fail_expected(id, text, err);
+    x.set = true;
+    *v = x;
+    return true;
+}
+
+/* A JSON array of n non-negative integers (each < 2^31) into out. */
+static bool json_ints(const cJSON *j, int n, int *out)
+{
+    if (!cJSON_IsArray(j) || cJSON_GetArraySize(j) != n)
+        return false;
+    const cJSON *e = j->child;
+    for (int k = 0; k < n; k++, e = e->next) {
+        if (!cJSON_IsNumber(e) || e->valuedouble != floor(e->valuedouble) || e->valuedouble < 0 ||
+            e->valuedouble > INT_MAX)
+            return false;
+        out[k] = (int)e->valuedouble;
+    }
+    return true;
+}
+
+/* The JSON forms of the typed rows: a string for ENUM, text forms accepted
+ * for GRID and IDS4, native numbers, booleans and arrays otherwise. */
+static bool parse_json_typed(const struct api_param *p, const cJSON *j, struct api_value *x)
+{
+    switch (p->type) {
+    case API_T_ENUM:
+        return cJSON_IsString(j) && parse_enum(p, j->valuestring, &x->index);
+    case API_T_NUMBER:
+        x->num = cJSON_IsNumber(j) ? j->valuedouble : NAN;
+        return in_bounds(p, x->num);
+    case API_T_BOOL:
+        x->flag = cJSON_IsTrue(j);
+        return cJSON_IsBool(j);
+    case API_T_GRID:
+        if (cJSON_IsString(j))
+            return parse_grid(p, j->valuestring, x->ids);
+        return json_ints(j, 2, x->ids) && in_bounds(p, x->ids[0]) && in_bounds(p, x->ids[1]);
+    case API_T_IDS4:
+        return cJSON_IsString(j) ? parse_ids4(j->valuestring, x->ids) : json_ints(j, 4, x->ids);
+    default:
+        return false;
+    }
+}
+
+bool api_param_parse_json(int id, const cJSON *j, struct api_value *v, struct api_error *err)
+{
+    const struct api_param *p = &api_params[id];
+    struct api_value x = *v;
+    if (cJSON_IsNull(j))
+        return true; /* null: as if absent */
+    if (p->type == API_T_TEXT || p->type == API_T_OBJ) {
+        if (!cJSON_IsString(j))
+            return api_fail(err, API_CODE_BAD_PARAMETER, "%s: expected a string", p->name);
+        return api_param_parse_text(id, j->valuestring, v, err);
+    }
+    if (!parse_json_typed(p, j, &x)) {
+        char *shown = cJSON_PrintUnformatted(j);
+        fail_expected(id, shown ? shown : "?", err);
+        cJSON_free(shown);
+        return false;
+    }
+    x.set = true;
+    *v = x;
+    return true;
+}
+
+/* ------------------------------------------------------------ values */
+
+void api_values_init(struct api_value v[API_P_COUNT])
+{
+    memset(v, 0, sizeof(struct api_value) * API_P_COUNT);
+    for (int id = 0; id < API_P_COUNT; id++) {
+        if (api_params[id].def && api_params[id].type != API_T_TEXT) {
+            bool ok = api_param_parse_text(id, api_params[id].def, &v[id], NULL);
+            assert(ok && "a row's default parses as its type");
+            (void)ok;
+            v[id].set = false; /* a default is not a value the caller gave */
+        }
+    }
+}
+
+void api_values_free(struct api_value v[API_P_COUNT])
+{
+    for (int id = 0; id < API_P_COUNT; id++) {
+        free(v[id].text);
+        v[id].text = NULL;
+        v[id].len = 0;
+        v[id].set = false;
+    }
+}
