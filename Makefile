@@ -17,12 +17,14 @@ ALLCFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) $(SAN) -MMD -MP
 CPPFLAGS += -I. -I/usr/include/suitesparse
 
 CORE_LIBS   = -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm
-API_LIBS    = -lcjson
+API_LIBS    = -lcjson -lpthread
 SERVER_LIBS = -lmicrohttpd -lpthread
 TEST_LIBS   = -lcurl -lpthread
 
 CORE_SRC   = $(wildcard core/*.c)
 API_SRC    = $(wildcard api/*.c)
+PLATFORM_SRC = $(wildcard platform/*.c)
+CLI_SRC    = $(wildcard cli/*.c)
 SERVER_SRC = $(wildcard server/*.c)
 SUPPORT_SRC = $(wildcard tests/support/*.c)
 UNIT_SRC   = $(wildcard tests/unit/test_*.c)
@@ -34,6 +36,9 @@ obj = $(patsubst %.c,$(BUILD)/obj/%.o,$(1))
 CORE_LIB   = $(BUILD)/libapcore.a
 API_LIB    = $(BUILD)/libapapi.a
 SERVER_OBJ = $(call obj,$(SERVER_SRC))
+# Process tuning (malloc tunables, BLAS threads) is linked into the two
+# binaries only, never into the libraries the tests link.
+PLATFORM_OBJ = $(call obj,$(PLATFORM_SRC))
 SUPPORT_OBJ = $(call obj,$(SUPPORT_SRC))
 UNIT_BIN   = $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
 HTTP_BIN   = $(patsubst tests/http/%.c,$(BUILD)/tests/http_%,$(HTTP_SRC))
@@ -58,11 +63,11 @@ $(API_LIB): $(call obj,$(API_SRC))
 	@mkdir -p $(dir $@)
 	rm -f $@ && ar rcs $@ $^
 
-$(BUILD)/anisoparam: $(call obj,cli/anisoparam.c) $(API_LIB) $(CORE_LIB)
-	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(CORE_LIBS)
+$(BUILD)/anisoparam: $(call obj,$(CLI_SRC)) $(PLATFORM_OBJ) $(API_LIB) $(CORE_LIB)
+	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(CORE_LIBS) -ldl
 
-$(BUILD)/anisoparamd: $(SERVER_OBJ) $(API_LIB) $(CORE_LIB)
-	$(CC) $(ALLCFLAGS) -o $@ $^ $(SERVER_LIBS) $(API_LIBS) $(CORE_LIBS)
+$(BUILD)/anisoparamd: $(SERVER_OBJ) $(PLATFORM_OBJ) $(API_LIB) $(CORE_LIB)
+	$(CC) $(ALLCFLAGS) -o $@ $^ $(SERVER_LIBS) $(API_LIBS) $(CORE_LIBS) -ldl
 
 $(BUILD)/tests/%: $(BUILD)/obj/tests/unit/%.o $(SUPPORT_OBJ) $(API_LIB) $(CORE_LIB)
 	@mkdir -p $(dir $@)
@@ -95,19 +100,29 @@ sanitize:
 bench: all $(BENCH_BIN)
 	BUILD=$(BUILD) tests/bench/run.sh
 
-# core/ is pure numerics: it must not reach for HTTP, JSON or threads.
+# The layers (STYLE.md): core/ <- api/ <- server/, cli/; platform/ is for
+# the binaries only. core/ is pure numerics: no HTTP, JSON, threads or I/O.
+SRC_DIRS = core api server cli platform
 layering:
 	@! grep -nE '#include *[<"](microhttpd|cjson/cJSON|pthread)\.h' core/*.c core/*.h \
 	    || { echo "layering: core/ includes a forbidden header"; exit 1; }
 	@! grep -nE '(^|[^a-z_])(fopen|fprintf|printf|puts|fputs|exit|abort)[[:space:]]*\(' core/*.c \
 	    || { echo "layering: core/ does I/O or exits"; exit 1; }
-	@! grep -nE '#include *"server/' api/*.c api/*.h \
-	    || { echo "layering: api/ includes server/"; exit 1; }
+	@! grep -nE '#include *"(api|server|cli|platform)/' core/*.c core/*.h \
+	    || { echo "layering: core/ includes a higher layer"; exit 1; }
+	@! grep -nE '#include *"(server|cli|platform)/' api/*.c api/*.h \
+	    || { echo "layering: api/ includes server/, cli/ or platform/"; exit 1; }
+	@! grep -nE '#include *"(server|cli)/' platform/*.c platform/*.h \
+	    || { echo "layering: platform/ includes server/ or cli/"; exit 1; }
+	@! grep -nE '#include *"server/' cli/*.c cli/*.h \
+	    || { echo "layering: cli/ includes server/"; exit 1; }
+	@scripts/check-functions.sh 80 $(foreach d,$(SRC_DIRS),$(wildcard $(d)/*.c)) \
+	    || { echo "layering: functions longer than 80 lines"; exit 1; }
 	@echo "layering ok"
 
 format:
 	@if command -v clang-format >/dev/null; then \
-	    clang-format --dry-run --Werror core/*.[ch] api/*.[ch] $(wildcard server/*.[ch]) cli/*.c \
+	    clang-format --dry-run --Werror $(foreach d,$(SRC_DIRS),$(wildcard $(d)/*.[ch])) \
 	    && echo "format ok"; else echo "format: clang-format not installed, skipped"; fi
 
 clean:

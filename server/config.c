@@ -1,11 +1,15 @@
 /*
  * config.c -- flags and environment variables of anisoparamd.
  *
- * Each setting is one row of a table: flag, variable, parser. The
- * environment is applied first and the command line second, so a flag wins.
+ * Each setting is one row: flag, field, kind, bounds, default, help. The
+ * variable is ANISOPARAM_ and the flag in capitals with '_' for '-'. The
+ * defaults are parsed from the rows, the environment is applied next and
+ * the command line last, so a flag wins. "auto" in a default (or a value)
+ * asks the row's auto function.
  */
 #include "server/config.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
@@ -14,60 +18,52 @@
 #include <string.h>
 #include <unistd.h>
 
-enum kind { K_BIND, K_INT, K_SIZE, K_LONG, K_GRID, K_SECONDS, K_LOGFMT };
+enum kind { K_TEXT, K_INT, K_LONG, K_SIZE, K_GRID, K_SECONDS, K_ENUM };
 
 struct setting {
     const char *flag; /* without the leading "--" */
-    const char *env;  /* NULL: flag only */
+    size_t offset;    /* of the field in struct srv_config */
     enum kind kind;
-    const char *help;
+    double lo, hi;              /* numeric bounds, inclusive */
+    const char *const *choices; /* K_ENUM: names, NULL-terminated */
+    long (*automatic)(void);    /* the value "auto" means, or NULL */
+    const char *def, *metavar, *help;
 };
 
-static const struct setting settings[] = {
-    {"bind", "ANISOPARAM_BIND", K_BIND, "ADDR     address to listen on (default 127.0.0.1)"},
-    {"port", "ANISOPARAM_PORT", K_INT, "N        TCP port, 0 = ephemeral (default 8080)"},
-    {"workers", "ANISOPARAM_WORKERS", K_INT, "N     solver threads (default: number of CPUs)"},
-    {"queue", "ANISOPARAM_QUEUE", K_INT,
-     "N       pending-job limit; a full queue answers 503 "
-     "(default 64)"},
-    {"max-body", "ANISOPARAM_MAX_BODY", K_SIZE,
-     "BYTES largest request body, K/M/G suffixes "
-     "(default 256M)"},
-    {"max-vertices", "ANISOPARAM_MAX_VERTICES", K_LONG, "N largest mesh (default 5000000)"},
-    {"max-grid", "ANISOPARAM_MAX_GRID", K_GRID, "RxC  largest remeshed grid (default 4096x4096)"},
-    {"job-timeout", "ANISOPARAM_JOB_TIMEOUT", K_SECONDS,
-     "S seconds before a job answers 504 "
-     "(default 300)"},
-    {"grace", "ANISOPARAM_GRACE", K_SECONDS,
-     "S       seconds to drain jobs on SIGTERM "
-     "(default 30)"},
-    {"http-threads", "ANISOPARAM_HTTP_THREADS", K_INT, "N HTTP polling threads (default 2)"},
-    {"idle-timeout", "ANISOPARAM_IDLE_TIMEOUT", K_SECONDS,
-     "S seconds an idle or stalled "
-     "connection lives (default 60)"},
-    {"log-format", "ANISOPARAM_LOG_FORMAT", K_LOGFMT,
-     "text|json  request log format "
-     "(default text)"},
-};
-#define NSETTINGS (sizeof settings / sizeof settings[0])
-
-void srv_config_defaults(struct srv_config *c)
+static long online_cpus(void)
 {
-    memset(c, 0, sizeof *c);
-    strcpy(c->bind, "127.0.0.1");
-    c->port = 8080;
     long n = sysconf(_SC_NPROCESSORS_ONLN);
-    c->workers = n > 0 && n < 1024 ? (int)n : 1;
-    c->queue = 64;
-    c->http_threads = 2;
-    c->max_body = (size_t)256 << 20;
-    c->max_vertices = 5000000;
-    c->max_grid_rows = c->max_grid_cols = 4096;
-    c->job_timeout = 300;
-    c->grace = 30;
-    c->idle_timeout = 60;
-    c->log_format = SRV_LOG_TEXT;
+    return n > 0 && n < 1024 ? n : 1;
 }
+
+static const char *const log_formats[] = {"text", "json", NULL};
+
+#define F(field) offsetof(struct srv_config, field)
+static const struct setting settings[] = {
+    {"bind", F(bind), K_TEXT, 0, 0, NULL, NULL, "127.0.0.1", "ADDR", "address to listen on"},
+    {"port", F(port), K_INT, 0, 65535, NULL, NULL, "8080", "N", "TCP port, 0 = ephemeral"},
+    {"workers", F(workers), K_INT, 1, 65536, NULL, online_cpus, "auto", "N",
+     "solver threads (auto: the number of CPUs)"},
+    {"queue", F(queue), K_INT, 1, 65536, NULL, NULL, "64", "N",
+     "pending-job limit; a full queue answers 503"},
+    {"max-body", F(max_body), K_SIZE, 1, (double)SIZE_MAX, NULL, NULL, "256M", "BYTES",
+     "largest request body, K/M/G suffixes"},
+    {"max-vertices", F(max_vertices), K_LONG, 0, (double)LONG_MAX, NULL, NULL, "5000000", "N",
+     "largest mesh, 0 = unlimited"},
+    {"max-grid", F(max_grid), K_GRID, 0, INT_MAX, NULL, NULL, "4096x4096", "RxC",
+     "largest remeshed grid"},
+    {"job-timeout", F(job_timeout), K_SECONDS, 1e-3, 1e7, NULL, NULL, "300", "S",
+     "seconds before a job answers 504"},
+    {"grace", F(grace), K_SECONDS, 1e-3, 1e7, NULL, NULL, "30", "S",
+     "seconds to drain jobs on SIGTERM"},
+    {"http-threads", F(http_threads), K_INT, 1, 1024, NULL, NULL, "2", "N", "HTTP polling threads"},
+    {"idle-timeout", F(idle_timeout), K_SECONDS, 1, 1e7, NULL, NULL, "60", "S",
+     "seconds an idle or stalled connection lives"},
+    {"log-format", F(log_format), K_ENUM, 0, 0, log_formats, NULL, "text", "text|json",
+     "request log format"},
+};
+#undef F
+#define NSETTINGS (sizeof settings / sizeof settings[0])
 
 bool srv_parse_size(const char *s, size_t *out)
 {
@@ -78,48 +74,37 @@ bool srv_parse_size(const char *s, size_t *out)
     unsigned long long v = strtoull(s, &end, 10);
     if (errno || end == s)
         return false;
-    unsigned shift = 0;
-    switch (*end) {
-    case 'k':
-    case 'K':
-        shift = 10;
-        end++;
-        break;
-    case 'm':
-    case 'M':
-        shift = 20;
-        end++;
-        break;
-    case 'g':
-    case 'G':
-        shift = 30;
-        end++;
-        break;
-    default:
-        break;
-    }
-    if (*end == 'B' || *end == 'b')
-        end++;
-    if (*end)
-        return false;
-    if (shift && v > (SIZE_MAX >> shift))
+    const char *units = "KMG";
+    const char *u = *end ? strchr(units, toupper((unsigned char)*end)) : NULL;
+    unsigned shift = u ? 10u * (unsigned)(u - units + 1) : 0;
+    end += u != NULL;
+    end += *end == 'B' || *end == 'b';
+    if (*end || (shift && v > (SIZE_MAX >> shift)))
         return false;
     *out = (size_t)(v << shift);
     return true;
 }
 
-static bool parse_long(const char *s, long lo, long hi, long *out)
+static bool parse_long(const char *s, const struct setting *st, long *out)
 {
     char *end;
-    errno = 0;
-    long v = strtol(s, &end, 10);
-    if (errno || end == s || *end || v < lo || v > hi)
+    long v;
+    if (st->automatic && !strcmp(s, "auto")) {
+        v = st->automatic();
+    } else {
+        errno = 0;
+        v = strtol(s, &end, 10);
+        if (errno || end == s || *end)
+            return false;
+    }
+    if (v < st->lo || v > st->hi)
         return false;
     *out = v;
     return true;
 }
 
-static bool parse_grid(const char *s, int *rows, int *cols)
+/* "RxC", or "N" for N x N. */
+static bool parse_grid(const char *s, int rc[2])
 {
     char *end;
     errno = 0;
@@ -134,117 +119,122 @@ static bool parse_grid(const char *s, int *rows, int *cols)
     }
     if (*end)
         return false;
-    *rows = (int)r;
-    *cols = (int)c;
+    rc[0] = (int)r;
+    rc[1] = (int)c;
     return true;
 }
 
-/* Applies one value; false with err set when it does not parse. */
+static bool parse_seconds(const char *s, const struct setting *st, double *out)
+{
+    char *end;
+    errno = 0;
+    double d = strtod(s, &end);
+    if (errno || end == s || *end || !isfinite(d) || d < st->lo || d > st->hi)
+        return false;
+    *out = d;
+    return true;
+}
+
+/* Parses value into row st's field of c; false when it does not parse. */
+static bool set_field(struct srv_config *c, const struct setting *st, const char *value)
+{
+    char *field = (char *)c + st->offset;
+    long l;
+    switch (st->kind) {
+    case K_TEXT:
+        if (!*value || strlen(value) >= sizeof c->bind)
+            return false;
+        strcpy(field, value);
+        return true;
+    case K_INT:
+        return parse_long(value, st, &l) && (*(int *)field = (int)l, true);
+    case K_LONG:
+        return parse_long(value, st, (long *)field);
+    case K_SIZE:
+        return srv_parse_size(value, (size_t *)field) && *(size_t *)field >= st->lo;
+    case K_GRID:
+        return parse_grid(value, (int *)field);
+    case K_SECONDS:
+        return parse_seconds(value, st, (double *)field);
+    case K_ENUM:
+        for (int i = 0; st->choices[i]; i++)
+            if (!strcmp(value, st->choices[i]))
+                return (*(int *)field = i, true);
+        return false;
+    }
+    return false;
+}
+
 static bool apply(struct srv_config *c, const struct setting *st, const char *value,
                   const char *origin, char *err, size_t errlen)
 {
-    long l;
-    size_t z;
-    double d;
-    char *end;
-    switch (st->kind) {
-    case K_BIND:
-        if (strlen(value) == 0 || strlen(value) >= sizeof c->bind)
-            break;
-        strcpy(c->bind, value);
+    if (set_field(c, st, value))
         return true;
-    case K_INT:
-        if (!strcmp(st->flag, "port")) {
-            if (!parse_long(value, 0, 65535, &l))
-                break;
-            c->port = (int)l;
-        } else {
-            if (!parse_long(value, 1, 4096 * 16, &l))
-                break;
-            if (!strcmp(st->flag, "workers"))
-                c->workers = (int)l;
-            else if (!strcmp(st->flag, "queue"))
-                c->queue = (int)l;
-            else
-                c->http_threads = (int)l;
-        }
-        return true;
-    case K_SIZE:
-        if (!srv_parse_size(value, &z) || z == 0)
-            break;
-        c->max_body = z;
-        return true;
-    case K_LONG:
-        if (!parse_long(value, 0, LONG_MAX, &l))
-            break;
-        c->max_vertices = l;
-        return true;
-    case K_GRID:
-        if (!parse_grid(value, &c->max_grid_rows, &c->max_grid_cols))
-            break;
-        return true;
-    case K_SECONDS:
-        errno = 0;
-        d = strtod(value, &end);
-        if (errno || end == value || *end || !isfinite(d) || d <= 0 || d > 1e7)
-            break;
-        if (!strcmp(st->flag, "job-timeout"))
-            c->job_timeout = d;
-        else if (!strcmp(st->flag, "grace"))
-            c->grace = d;
-        else
-            c->idle_timeout = d;
-        return true;
-    case K_LOGFMT:
-        if (!strcmp(value, "text"))
-            c->log_format = SRV_LOG_TEXT;
-        else if (!strcmp(value, "json"))
-            c->log_format = SRV_LOG_JSON;
-        else
-            break;
-        return true;
-    }
-    snprintf(err, errlen, "%s: bad value '%s' (expected %s)", origin, value, st->help);
+    snprintf(err, errlen, "%s: bad value '%s' (expected %s: %s)", origin, value, st->metavar,
+             st->help);
     return false;
+}
+
+/* ANISOPARAM_ + the flag in capitals, '-' as '_'. */
+static void env_name(const struct setting *st, char *out, size_t n)
+{
+    size_t k = (size_t)snprintf(out, n, "ANISOPARAM_");
+    for (const char *p = st->flag; *p && k + 1 < n; p++)
+        out[k++] = *p == '-' ? '_' : (char)toupper((unsigned char)*p);
+    out[k] = '\0';
+}
+
+void srv_config_defaults(struct srv_config *c)
+{
+    memset(c, 0, sizeof *c);
+    for (size_t i = 0; i < NSETTINGS; i++) {
+        bool ok = set_field(c, &settings[i], settings[i].def);
+        (void)ok; /* every default parses: checked by test_config */
+    }
+}
+
+static const struct setting *find_flag(const char *name, size_t nlen)
+{
+    for (size_t i = 0; i < NSETTINGS; i++)
+        if (strlen(settings[i].flag) == nlen && !strncmp(settings[i].flag, name, nlen))
+            return &settings[i];
+    return NULL;
+}
+
+/* One flag at argv[*a]; false with err. */
+static bool one_flag(struct srv_config *c, int argc, char **argv, int *a, char *err, size_t errlen)
+{
+    const char *arg = argv[*a], *name = arg + 2, *eq = strchr(name, '=');
+    const struct setting *st = find_flag(name, eq ? (size_t)(eq - name) : strlen(name));
+    if (strncmp(arg, "--", 2) != 0 || !st) {
+        snprintf(err, errlen, "%s '%s' (see --help)",
+                 strncmp(arg, "--", 2) ? "unexpected argument" : "unknown option", arg);
+        return false;
+    }
+    const char *value = eq ? eq + 1 : *a + 1 < argc ? argv[++*a] : NULL;
+    if (!value) {
+        snprintf(err, errlen, "--%s needs a value", st->flag);
+        return false;
+    }
+    char origin[64];
+    snprintf(origin, sizeof origin, "--%s", st->flag);
+    return apply(c, st, value, origin, err, errlen);
 }
 
 enum srv_config_result srv_config_load(struct srv_config *c, int argc, char **argv, char *err,
                                        size_t errlen)
 {
     for (size_t i = 0; i < NSETTINGS; i++) {
-        const char *v = getenv(settings[i].env);
-        if (v && *v && !apply(c, &settings[i], v, settings[i].env, err, errlen))
+        char env[64];
+        env_name(&settings[i], env, sizeof env);
+        const char *v = getenv(env);
+        if (v && *v && !apply(c, &settings[i], v, env, err, errlen))
             return SRV_CONFIG_ERROR;
     }
     for (int a = 1; a < argc; a++) {
-        const char *arg = argv[a];
-        if (!strcmp(arg, "--help") || !strcmp(arg, "-h"))
+        if (!strcmp(argv[a], "--help") || !strcmp(argv[a], "-h"))
             return SRV_CONFIG_HELP;
-        if (strncmp(arg, "--", 2) != 0) {
-            snprintf(err, errlen, "unexpected argument '%s' (see --help)", arg);
-            return SRV_CONFIG_ERROR;
-        }
-        const char *name = arg + 2, *eq = strchr(name, '=');
-        size_t nlen = eq ? (size_t)(eq - name) : strlen(name);
-        const struct setting *st = NULL;
-        for (size_t i = 0; i < NSETTINGS; i++)
-            if (strlen(settings[i].flag) == nlen && !strncmp(settings[i].flag, name, nlen))
-                st = &settings[i];
-        if (!st) {
-            snprintf(err, errlen, "unknown option '%s' (see --help)", arg);
-            return SRV_CONFIG_ERROR;
-        }
-        const char *value = eq ? eq + 1 : NULL;
-        if (!value) {
-            if (a + 1 >= argc) {
-                snprintf(err, errlen, "--%s needs a value", st->flag);
-                return SRV_CONFIG_ERROR;
-            }
-            value = argv[++a];
-        }
-        char origin[64];
-        snprintf(origin, sizeof origin, "--%s", st->flag);
-        if (!apply(c, st, value, origin, err, errlen))
+        if (!one_flag(c, argc, argv, &a, err, errlen))
             return SRV_CONFIG_ERROR;
     }
     return SRV_CONFIG_OK;
@@ -256,9 +246,14 @@ void srv_config_usage(FILE *f)
                "HTTP service for anisoparam: POST /v1/parameterize, GET /livez /readyz /metrics\n"
                "/v1/version /v1/openapi.json. Each option can also be set by its environment\n"
                "variable; a flag wins.\n\n");
-    for (size_t i = 0; i < NSETTINGS; i++)
-        fprintf(f, "  --%s %s\n      [%s]\n", settings[i].flag, settings[i].help, settings[i].env);
-    fprintf(f, "  --help              this text\n"
+    for (size_t i = 0; i < NSETTINGS; i++) {
+        char env[64], flag[48];
+        env_name(&settings[i], env, sizeof env);
+        snprintf(flag, sizeof flag, "--%s %s", settings[i].flag, settings[i].metavar);
+        fprintf(f, "  %-22s %s (default %s)\n  %22s [%s]\n", flag, settings[i].help,
+                settings[i].def, "", env);
+    }
+    fprintf(f, "  --help                 this text\n"
                "SIGTERM or SIGINT stops accepting, finishes running and queued jobs (up to\n"
                "--grace seconds), answers them and exits 0.\n");
 }

@@ -1,6 +1,8 @@
 /*
  * config.h -- the daemon's settings, from flags and ANISOPARAM_* environment
  * variables (a flag wins over its variable, which wins over the default).
+ * Every setting is one row of the table in config.c: flag, variable, field,
+ * bounds, default and help; --help is generated from it.
  */
 #ifndef SRV_CONFIG_H
 #define SRV_CONFIG_H
@@ -12,22 +14,23 @@
 enum srv_log_format { SRV_LOG_TEXT = 0, SRV_LOG_JSON };
 
 struct srv_config {
-    char bind[64];     /* IPv4 or IPv6 literal */
-    int port;          /* 0 = ephemeral */
-    int workers;       /* solver threads */
-    int queue;         /* pending-job limit */
-    int http_threads;  /* libmicrohttpd polling threads */
-    size_t max_body;   /* bytes */
-    long max_vertices; /* 0 = unlimited */
-    int max_grid_rows, max_grid_cols;
+    char bind[64];       /* IPv4 or IPv6 literal */
+    int port;            /* 0 = ephemeral */
+    int workers;         /* solver threads */
+    int queue;           /* pending-job limit */
+    int http_threads;    /* libmicrohttpd polling threads */
+    size_t max_body;     /* bytes */
+    long max_vertices;   /* 0 = unlimited */
+    int max_grid[2];     /* rows, columns */
     double job_timeout;  /* seconds from arrival to answer */
     double grace;        /* seconds to drain on SIGTERM */
     double idle_timeout; /* seconds an idle or stalled connection lives */
-    enum srv_log_format log_format;
+    int log_format;      /* enum srv_log_format */
 };
 
 enum srv_config_result { SRV_CONFIG_OK = 0, SRV_CONFIG_HELP, SRV_CONFIG_ERROR };
 
+/* Every field from its row's default. */
 void srv_config_defaults(struct srv_config *c);
 /* Applies the environment, then argv. On SRV_CONFIG_ERROR, err names the bad
  * flag or variable and what was expected. */

@@ -24,7 +24,7 @@ struct srv_server {
     atomic_int in_flight;        /* requests received and not yet completed */
     atomic_int solves_in_flight; /* of which POST /v1/parameterize */
     atomic_bool draining;
-    const char *openapi; /* the embedded OpenAPI document */
+    char *openapi; /* the OpenAPI document (server/openapi.h), owned */
     size_t openapi_len;
 };
 

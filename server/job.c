@@ -51,7 +51,7 @@ double srv_now(void)
 
 static void job_free(struct srv_job *j)
 {
-    srv_pipeline_in_free(&j->in);
+    api_job_free(&j->in);
     api_buf_free(&j->out.body);
     free(j);
 }
@@ -115,9 +115,9 @@ static void job_run(struct srv_task *t)
 {
     struct srv_job *j = (struct srv_job *)t;
     struct srv_jobs *js = j->owner;
-    struct srv_pipeline_out out;
+    struct api_answer out;
     memset(&out, 0, sizeof out);
-    srv_pipeline_run(&j->in, &out);
+    api_job_run(&j->in, &out);
     if (out.solved)
         srv_metrics_solve(js->metrics, out.solve_seconds, out.vertices);
     if (claim(j)) {
@@ -204,12 +204,12 @@ static void abandon(struct srv_job *j, enum reason why)
         break;
     case END_TIMEOUT:
         api_fail(&err, API_CODE_TIMEOUT, "the job did not finish within the job timeout");
-        srv_problem(&j->out, &err, j->instance);
+        api_answer_problem(&j->out, &err, j->instance);
         break;
     case END_SHUTDOWN:
         api_fail(&err, API_CODE_SHUTTING_DOWN,
                  "the service is shutting down and the grace period is over");
-        srv_problem(&j->out, &err, j->instance);
+        api_answer_problem(&j->out, &err, j->instance);
         break;
     }
     resume(j);

@@ -18,7 +18,7 @@
 #include <microhttpd.h>
 
 #include "server/metrics.h"
-#include "server/pipeline.h"
+#include "api/pipeline.h"
 #include "server/worker_pool.h"
 
 struct srv_jobs;
@@ -31,11 +31,11 @@ struct srv_job {
     bool watched, answered, client_gone;
     bool suspended, resume_pending; /* see resume() in job.c */
     struct MHD_Connection *conn;
-    int fd;                      /* the connection's socket, polled for hang-up */
-    double deadline;             /* CLOCK_MONOTONIC seconds */
-    char instance[256];          /* the request path, for problem documents */
-    struct srv_pipeline_in in;   /* read by the worker only */
-    struct srv_pipeline_out out; /* written by whoever answers */
+    int fd;                /* the connection's socket, polled for hang-up */
+    double deadline;       /* CLOCK_MONOTONIC seconds */
+    char instance[256];    /* the request path, for problem documents */
+    struct api_job in;     /* read by the worker only */
+    struct api_answer out; /* written by whoever answers */
 };
 
 /* The registry: the pool jobs run on, metrics, and the watcher thread. */

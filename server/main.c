@@ -20,8 +20,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "api/process_tuning.h"
-#include "server/blas.h"
+#include "platform/blas_threads.h"
+#include "platform/process_tuning.h"
 #include "server/config.h"
 #include "server/http.h"
 #include "server/job.h"
@@ -88,7 +88,7 @@ int main(int argc, char **argv)
 {
     static struct srv_server s;
     char err[300], url[128];
-    api_tune_process_memory(argv); /* before OpenBLAS or any worker thread runs */
+    platform_tune_memory(argv); /* before OpenBLAS or any worker thread runs */
     setvbuf(stderr, NULL, _IOLBF, 0);
     srv_config_defaults(&s.cfg);
     switch (srv_config_load(&s.cfg, argc, argv, err, sizeof err)) {
@@ -101,15 +101,19 @@ int main(int argc, char **argv)
     default:
         break;
     }
-    srv_log_init(s.cfg.log_format);
+    srv_log_init((enum srv_log_format)s.cfg.log_format);
 
     if (!install_signals()) {
         fprintf(stderr, "anisoparamd: cannot install signal handlers\n");
         return 1;
     }
 
-    bool blas1 = srv_blas_single_thread();
-    s.openapi = srv_openapi_json(&s.openapi_len);
+    bool blas1 = platform_blas_single_thread();
+    s.openapi = srv_openapi_build(&s.openapi_len);
+    if (!s.openapi) {
+        fprintf(stderr, "anisoparamd: cannot build the OpenAPI document\n");
+        return 1;
+    }
     atomic_init(&s.in_flight, 0);
     atomic_init(&s.solves_in_flight, 0);
     atomic_init(&s.draining, false);
@@ -153,6 +157,7 @@ int main(int argc, char **argv)
     }
     srv_jobs_free(s.jobs);
     srv_metrics_free(s.metrics);
+    free(s.openapi);
     srv_log_event("stopped");
     return 0;
 }

@@ -16,7 +16,7 @@
  * far more is an attack on memory (each part costs an allocation). */
 #define MAX_PARTS 256
 
-static bool grow(struct srv_part *p, size_t more)
+static bool grow(struct api_part *p, size_t more)
 {
     if (p->len + more + 1 <= p->cap)
         return true;
@@ -53,13 +53,13 @@ static enum MHD_Result iterate(void *cls, enum MHD_ValueKind kind, const char *k
             return MHD_NO;
         }
         /* current is the last part: appending after it walks nothing. */
-        struct srv_part **tail = mp->current ? &mp->current->next : &mp->parts;
-        if (!srv_parts_add(tail, key, "", 0))
+        struct api_part **tail = mp->current ? &mp->current->next : &mp->parts;
+        if (!api_parts_add(tail, key, "", 0))
             goto no_memory;
         mp->current = *tail;
     }
     if (size) {
-        struct srv_part *p = mp->current;
+        struct api_part *p = mp->current;
         if (!grow(p, size))
             goto no_memory;
         memcpy(p->data + p->len, data, size);
@@ -117,9 +117,9 @@ bool srv_multipart_end(struct srv_multipart *mp)
     return !mp->failed;
 }
 
-struct srv_part *srv_multipart_take(struct srv_multipart *mp)
+struct api_part *srv_multipart_take(struct srv_multipart *mp)
 {
-    struct srv_part *p = mp->parts;
+    struct api_part *p = mp->parts;
     mp->parts = mp->current = NULL;
     return p;
 }
@@ -129,6 +129,6 @@ void srv_multipart_free(struct srv_multipart *mp)
     if (mp->pp)
         MHD_destroy_post_processor(mp->pp);
     mp->pp = NULL;
-    srv_parts_free(mp->parts);
+    api_parts_free(mp->parts);
     mp->parts = mp->current = NULL;
 }

@@ -11,12 +11,12 @@
 
 #include <microhttpd.h>
 
-#include "server/pipeline.h"
+#include "api/part.h"
 
 struct srv_multipart {
     struct MHD_PostProcessor *pp;
-    struct srv_part *parts;   /* decoded so far, in arrival order */
-    struct srv_part *current; /* the part being filled, the last one */
+    struct api_part *parts;   /* decoded so far, in arrival order */
+    struct api_part *current; /* the part being filled, the last one */
     int nparts;
     bool failed;
     char error[200]; /* what went wrong, when failed */
@@ -29,7 +29,7 @@ bool srv_multipart_feed(struct srv_multipart *mp, const char *data, size_t size)
 /* Ends the body; false when it was truncated or malformed. The parts stay
  * in mp->parts (take them with srv_multipart_take). */
 bool srv_multipart_end(struct srv_multipart *mp);
-struct srv_part *srv_multipart_take(struct srv_multipart *mp);
+struct api_part *srv_multipart_take(struct srv_multipart *mp);
 void srv_multipart_free(struct srv_multipart *mp); /* idempotent */
 
 #endif

@@ -12,6 +12,8 @@
 #include <string.h>
 #include <sys/wait.h>
 
+#include "api/params.h"
+#include "core/ap.h"
 #include "server/routes.h"
 #include "tests/support/http_client.h"
 #include "tests/support/testlib.h"
@@ -176,6 +178,46 @@ static void test_openapi_lists_exactly_the_routes(void)
         http_do(&D, &q, &a);
         CHECK(a.status == 200, "%s %s answers %ld", table[i].method, table[i].path, a.status);
         http_resp_free(&a);
+    }
+    cJSON_Delete(doc);
+    http_resp_free(&r);
+}
+
+/* The parts the parameter table owns are generated from it: a query
+ * parameter per query row, a JSON member per JSON row, and no marker left. */
+static void test_openapi_has_the_table(void)
+{
+    struct http_resp r;
+    CHECK(http_get(&D, "/v1/openapi.json", &r) == 200, "status %ld", r.status);
+    cJSON *doc = cJSON_Parse(r.body);
+    CHECK(doc && !strstr(r.body, "$generated:"), "a marker is left in the document");
+    const cJSON *info = cJSON_GetObjectItemCaseSensitive(doc, "info");
+    const cJSON *ver = cJSON_GetObjectItemCaseSensitive(info, "version");
+    CHECK(cJSON_IsString(ver) && !strcmp(ver->valuestring, AP_VERSION), "info.version");
+    const cJSON *post = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(doc, "paths"),
+                                         "/v1/parameterize"),
+        "post");
+    const cJSON *params = cJSON_GetObjectItemCaseSensitive(post, "parameters");
+    const cJSON *req = cJSON_GetObjectItemCaseSensitive(
+        cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(doc, "components"),
+                                         "schemas"),
+        "Request");
+    const cJSON *props = cJSON_GetObjectItemCaseSensitive(req, "properties");
+    for (int id = 0; id < API_P_COUNT; id++) {
+        bool in_query = false;
+        const cJSON *p;
+        cJSON_ArrayForEach(p, params)
+        {
+            const cJSON *n = cJSON_GetObjectItemCaseSensitive(p, "name");
+            in_query =
+                in_query || (cJSON_IsString(n) && !strcmp(n->valuestring, api_params[id].name));
+        }
+        CHECK(in_query == ((api_params[id].where & API_IN_QUERY) != 0), "%s: query %d",
+              api_params[id].name, in_query);
+        bool in_json = cJSON_GetObjectItemCaseSensitive(props, api_params[id].name) != NULL;
+        CHECK(in_json == ((api_params[id].where & API_IN_JSON) != 0), "%s: JSON member %d",
+              api_params[id].name, in_json);
     }
     cJSON_Delete(doc);
     http_resp_free(&r);
@@ -611,6 +653,8 @@ static const struct test_case cases[] = {
      test_metrics_after_requests},
     {"openapi.json lists exactly the server's routes, each of which answers",
      test_openapi_lists_exactly_the_routes},
+    {"openapi.json's parameters and request members are the parameter table's",
+     test_openapi_has_the_table},
     {"unknown path is 404 problem+json", test_404_problem},
     {"wrong method is 405 with Allow", test_405_with_allow},
     {"unacceptable Accept is 406", test_406_unacceptable},

@@ -7,9 +7,10 @@
 #define TESTLIB_H
 
 #include <stdbool.h>
+#include <stddef.h>
 
 struct test_case {
-    const char *name;           /* the property checked */
+    const char *name; /* the property checked */
     void (*fn)(void);
 };
 
@@ -34,6 +35,8 @@ int test_main(int argc, char **argv, const struct test_case *cases, int ncases);
 /* The shared meshes folder (../shared/meshes from the repository root, or
  * $AP_MESHES). */
 const char *test_meshes_dir(void);
+/* A whole file as a new NUL-terminated buffer (free it), or NULL. */
+char *test_read_file(const char *path, size_t *len);
 /* The repository root's build directory ($BUILD or "build"). */
 const char *test_build_dir(void);
 

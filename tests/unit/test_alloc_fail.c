@@ -1,8 +1,12 @@
 /*
- * test_alloc_fail.c -- the core's allocation-failure loop (STYLE "Tests"):
- * fail the 1st, 2nd, ... allocation of ap_parameterize() until a run needs no
- * more allocations than the countdown; every run that saw a failure returns
- * AP_ENOMEM (or recovers and gives the same UVs), and none leaks.
+ * test_alloc_fail.c -- the allocation-failure loop (STYLE "Tests"): fail the
+ * 1st, 2nd, ... allocation of a call until a run needs no more allocations
+ * than the countdown; every run that saw a failure reports out of memory
+ * (AP_ENOMEM from the core; 503 out_of_memory from the readers and the
+ * request pipeline) or recovers with the same answer, and none leaks. The
+ * calls: ap_parameterize(), each mesh reader, the directions reader, and
+ * the daemon's whole job (api_job_run: parse, solve, render) for a JSON and
+ * a multipart body.
  *
  * How: this program defines malloc, calloc, realloc and free itself, so the
  * dynamic linker binds every call in the process to them (the core, libc,
@@ -21,6 +25,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "api/mesh_io.h"
+#include "api/pipeline.h"
 #include "core/ap.h"
 #include "tests/support/mesh_gen.h"
 #include "tests/support/testlib.h"
@@ -294,6 +300,184 @@ static void test_persistent(void)
         failure_loop(&SETUPS[i], true);
 }
 
+/* ------------------------------------------------- the api/ operations */
+
+/* One call under test: run() does it (true on success, err set on
+ * failure), release() frees what a successful run produced. */
+struct op {
+    const char *name;
+    bool (*run)(void *ctx, struct api_error *err);
+    void (*release)(void *ctx);
+    void *ctx;
+};
+
+static void api_loop(const struct op *op, bool persist)
+{
+    struct api_error err;
+    int oom = 0;
+    bool ok = op->run(op->ctx, &err); /* warm-up outside the window */
+    CHECK(ok, "%s: reference run: %s", op->name, err.detail);
+    if (ok)
+        op->release(op->ctx);
+    for (long k = 1; ok && k < 200000; k++) {
+        memset(&err, 0, sizeof err);
+        arm(k, persist);
+        bool done = op->run(op->ctx, &err);
+        bool hit = injected;
+        long total = seen;
+        disarm();
+        if (done)
+            op->release(op->ctx);
+        long leaked = live_now();
+        if (!hit) {
+            CHECK(done, "%s: clean run (%ld allocations) failed: %s", op->name, total, err.detail);
+            CHECK(leaked == 0, "%s: clean run leaks %ld blocks", op->name, leaked);
+            printf("# %s (%s): %ld allocations; %d runs reported out of memory\n", op->name,
+                   persist ? "persistent" : "one-shot", total, oom);
+            break;
+        }
+        CHECK(leaked == 0, "%s: failing allocation %ld: %ld blocks leaked", op->name, k, leaked);
+        if (!done) {
+            oom++;
+            CHECK(api_error_http_status(&err) == 503 &&
+                      !strcmp(api_error_code(&err), "out_of_memory"),
+                  "%s: failing allocation %ld gave %d %s (%s), want 503 out_of_memory", op->name, k,
+                  api_error_http_status(&err), api_error_code(&err), err.detail);
+        }
+    }
+    CHECK(oom > 0, "%s: no run reported out of memory", op->name);
+}
+
+struct reader_ctx {
+    const char *text;
+    bool (*read)(const char *, size_t, struct api_mesh *, struct api_error *);
+    struct api_mesh m;
+};
+
+static bool run_reader(void *ctx, struct api_error *err)
+{
+    struct reader_ctx *c = ctx;
+    return c->read(c->text, strlen(c->text), &c->m, err);
+}
+
+static void release_reader(void *ctx)
+{
+    api_mesh_free(&((struct reader_ctx *)ctx)->m);
+}
+
+static bool run_directions(void *ctx, struct api_error *err)
+{
+    double **out = ctx;
+    static const char text[] = "1 0 0\n0 1 0\n# c\n0 0 1\n";
+    return api_directions_read(text, strlen(text), 3, out, err);
+}
+
+static void release_directions(void *ctx)
+{
+    free(*(double **)ctx);
+}
+
+/* A job the way the daemon builds it: owned body or parts. */
+struct job_ctx {
+    bool multipart;
+    struct api_answer a;
+};
+
+static const char job_json[] =
+    "{\"mesh\": {\"vertices\": [[0,0,0],[1,0,0],[1,1,0],[0,1,0],[0.5,0.4,0.1],[0.4,0.6,0]],"
+    "\"faces\": [[0,1,4],[1,2,4],[2,5,4],[2,3,5],[3,0,5],[0,4,5]]},"
+    "\"directions\": [[1,0,0],[1,0,0],[0,1,0],[1,1,0],[0,1,0],[1,0,0]],"
+    "\"beta\": 3, \"grid\": [5, 4], \"per_vertex\": true}";
+
+static bool build_job(struct job_ctx *c, struct api_job *j)
+{
+    memset(j, 0, sizeof *j);
+    j->instance = "/v1/parameterize";
+    if (!c->multipart) {
+        j->kind = API_BODY_JSON;
+        j->body = strdup(job_json);
+        j->body_len = strlen(job_json);
+        return j->body != NULL;
+    }
+    static const char obj[] = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 0.5 0.2\n"
+                              "f 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\n";
+    static const char dirs[] = "1 0 0\n0 1 0\n1 1 0\n1 0 0\n";
+    j->kind = API_BODY_MULTIPART;
+    return api_parts_add(&j->parts, "mesh", obj, strlen(obj)) &&
+           api_parts_add(&j->parts, "directions", dirs, strlen(dirs)) &&
+           api_parts_add(&j->parts, "beta", "2", 1) && api_parts_add(&j->query, "grid", "3x3", 3);
+}
+
+static bool run_job(void *ctx, struct api_error *err)
+{
+    struct job_ctx *c = ctx;
+    struct api_job j;
+    bool built;
+    /* The job's own bytes are the daemon's, made before the call: not counted. */
+    pthread_mutex_lock(&lock);
+    bool was = armed;
+    armed = false;
+    pthread_mutex_unlock(&lock);
+    built = build_job(c, &j);
+    pthread_mutex_lock(&lock);
+    armed = was;
+    if (was)
+        for (struct api_part *p = j.parts; p; p = p->next)
+            live_remove(p), live_remove(p->name), live_remove(p->data);
+    pthread_mutex_unlock(&lock);
+    if (!built) {
+        api_job_free(&j);
+        return api_fail(err, API_CODE_INTERNAL, "could not build the job");
+    }
+    api_job_run(&j, &c->a);
+    if (c->a.status == 200)
+        return true;
+    static const char want[] = "\"code\":\"out_of_memory\"";
+    bool oom = c->a.status == 503 &&
+               (c->a.body.failed || (c->a.body.data && strstr(c->a.body.data, want)));
+    api_fail(err, oom ? API_CODE_OUT_OF_MEMORY : API_CODE_INTERNAL, "answer %d: %s", c->a.status,
+             c->a.body.data ? c->a.body.data : "(no body)");
+    api_buf_free(&c->a.body);
+    return false;
+}
+
+static void release_job(void *ctx)
+{
+    api_buf_free(&((struct job_ctx *)ctx)->a.body);
+}
+
+static void run_api_ops(bool persist)
+{
+    static const char obj[] = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3 \n";
+    static const char off[] = "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
+    static const char json[] = "{\"vertices\": [[0,0,0],[1,0,0],[0,1,0]], \"faces\": [[0,1,2]]}";
+    struct reader_ctx r_obj = {obj, api_mesh_read_obj, {0, 0, NULL, NULL}};
+    struct reader_ctx r_off = {off, api_mesh_read_off, {0, 0, NULL, NULL}};
+    struct reader_ctx r_json = {json, api_mesh_read_json, {0, 0, NULL, NULL}};
+    double *dirs = NULL;
+    struct job_ctx j_json = {false, {0}}, j_multi = {true, {0}};
+    const struct op ops[] = {
+        {"OBJ reader", run_reader, release_reader, &r_obj},
+        {"OFF reader", run_reader, release_reader, &r_off},
+        {"JSON mesh reader", run_reader, release_reader, &r_json},
+        {"directions reader", run_directions, release_directions, &dirs},
+        {"job: JSON body, parse + solve + render", run_job, release_job, &j_json},
+        {"job: multipart body and query", run_job, release_job, &j_multi},
+    };
+    for (size_t i = 0; i < sizeof ops / sizeof ops[0]; i++)
+        api_loop(&ops[i], persist);
+}
+
+static void test_api_one_shot(void)
+{
+    run_api_ops(false);
+}
+
+static void test_api_persistent(void)
+{
+    run_api_ops(true);
+}
+
 #endif /* AP_TEST_ASAN */
 
 #ifdef AP_TEST_ASAN
@@ -318,6 +502,10 @@ int main(int argc, char **argv)
     static const struct test_case cases[] = {
         {"allocation failure (one at a time): AP_ENOMEM, nothing leaks", test_one_shot},
         {"allocation failure (all from the Nth on): AP_ENOMEM, nothing leaks", test_persistent},
+        {"api/ readers and the job: 503 out_of_memory, nothing leaks (one at a time)",
+         test_api_one_shot},
+        {"api/ readers and the job: 503 out_of_memory, nothing leaks (all from the Nth on)",
+         test_api_persistent},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof *cases));
 }

@@ -70,6 +70,11 @@ static void test_api_codes(void)
         {API_CODE_SHUTTING_DOWN, 503, "shutting_down"},
         {API_CODE_TIMEOUT, 504, "timeout"},
         {API_CODE_INTERNAL, 500, "internal_error"},
+        {API_CODE_OUT_OF_MEMORY, 503, "out_of_memory"}, /* as the core's AP_ENOMEM */
+        {API_CODE_MALFORMED_OFF, 400, "malformed_off"},
+        {API_CODE_MALFORMED_JSON_MESH, 400, "malformed_json_mesh"},
+        {API_CODE_FILE_UNREADABLE, 500, "file_unreadable"},
+        {API_CODE_FILE_UNWRITABLE, 500, "file_unwritable"},
     };
     for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
         struct api_error e;
@@ -94,7 +99,8 @@ static void test_codes_distinct(void)
     for (int st = AP_ENOMEM; st < AP_STATUS_COUNT; st++) {
         struct api_error e = core_err((enum ap_status)st);
         const char *c = api_error_code(&e);
-        if (strcmp(c, "bad_parameter") != 0) /* AP_EINVAL shares the api code on purpose */
+        /* AP_EINVAL and AP_ENOMEM share the api codes of the same meaning on purpose. */
+        if (strcmp(c, "bad_parameter") != 0 && strcmp(c, "out_of_memory") != 0)
             seen[n++] = c;
     }
     for (int i = 0; i < n; i++)

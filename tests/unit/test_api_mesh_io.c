@@ -31,7 +31,7 @@ static void check_square_file(const char *path, enum api_mesh_format fmt)
     size_t len = 0;
     struct api_error e;
     struct api_mesh m = {0, 0, NULL, NULL};
-    CHECK(api_read_file(path, &text, &len, &e), "%s: %s", path, e.detail);
+    CHECK((text = test_read_file(path, &len)) != NULL, "%s: cannot read", path);
     if (!text)
         return;
     CHECK(api_mesh_sniff(text, len) == fmt, "%s sniffed as %d", path, api_mesh_sniff(text, len));
@@ -86,20 +86,20 @@ static void test_obj_errors(void)
         {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3.5\n", API_CODE_MALFORMED_OBJ, "line 4"},
         {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99999999999999999999\n", API_CODE_MALFORMED_OBJ,
          "line 4"},
-        {"OFF\n3 1 0\n0 0 0\n1 0 0\n", API_CODE_MALFORMED_OBJ, "line"},
-        {"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", API_CODE_MALFORMED_OBJ, "line 6"},
-        {"OFF\nthree 1 0\n", API_CODE_MALFORMED_OBJ, "line 2"},
-        {"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n99999999 0 1 2\n", API_CODE_MALFORMED_OBJ, "line 6"},
-        {"OFF\n3 1 0\n0 0 0\n1 x 0\n0 1 0\n3 0 1 2\n", API_CODE_MALFORMED_OBJ, "line 4"},
-        {"OFF\n900000000 1 0\n", API_CODE_MALFORMED_OBJ, "line 2"},
+        {"OFF\n3 1 0\n0 0 0\n1 0 0\n", API_CODE_MALFORMED_OFF, "line"},
+        {"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", API_CODE_MALFORMED_OFF, "line 6"},
+        {"OFF\nthree 1 0\n", API_CODE_MALFORMED_OFF, "line 2"},
+        {"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n99999999 0 1 2\n", API_CODE_MALFORMED_OFF, "line 6"},
+        {"OFF\n3 1 0\n0 0 0\n1 x 0\n0 1 0\n3 0 1 2\n", API_CODE_MALFORMED_OFF, "line 4"},
+        {"OFF\n900000000 1 0\n", API_CODE_MALFORMED_OFF, "line 2"},
         {"{\"vertices\": [[0,0,0]], \"faces\": [[0,0", API_CODE_MALFORMED_JSON, ""},
         {"{\"vertices\": [[0,0,0],[1,0,0],[0,1,0]], \"faces\": [[0,1,2],[0,1.5,2]]}",
-         API_CODE_BAD_PARAMETER, "mesh.faces[1][1]"},
-        {"{\"vertices\": [[0,0,0],[1,0],[0,1,0]], \"faces\": [[0,1,2]]}", API_CODE_BAD_PARAMETER,
-         "mesh.vertices[1]"},
-        {"{\"vertices\": [[0,0,0],[1,0,0],[0,1,0]], \"faces\": [[0,1]]}", API_CODE_BAD_PARAMETER,
-         "mesh.faces[0]"},
-        {"{\"vertices\": [[0,0,0],[1,0,0],[0,1,0]]}", API_CODE_BAD_PARAMETER, "mesh.faces"},
+         API_CODE_MALFORMED_JSON_MESH, "mesh.faces[1][1]"},
+        {"{\"vertices\": [[0,0,0],[1,0],[0,1,0]], \"faces\": [[0,1,2]]}",
+         API_CODE_MALFORMED_JSON_MESH, "mesh.vertices[1]"},
+        {"{\"vertices\": [[0,0,0],[1,0,0],[0,1,0]], \"faces\": [[0,1]]}",
+         API_CODE_MALFORMED_JSON_MESH, "mesh.faces[0]"},
+        {"{\"vertices\": [[0,0,0],[1,0,0],[0,1,0]]}", API_CODE_MALFORMED_JSON_MESH, "mesh.faces"},
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
         struct api_mesh m;
@@ -126,7 +126,7 @@ static void test_range_is_core_check(void)
     size_t len;
     struct api_error e;
     struct api_mesh m = {0, 0, NULL, NULL};
-    CHECK(api_read_file("tests/data/api_index_out_of_range.obj", &text, &len, &e), "read");
+    CHECK((text = test_read_file("tests/data/api_index_out_of_range.obj", &len)) != NULL, "read");
     bool ok = text && api_mesh_read_obj(text, len, &m, &e);
     CHECK(ok && m.nf == 1 && m.tri[2] == 3, "reader kept the out-of-range id");
     api_mesh_free(&m);
@@ -297,15 +297,6 @@ static void test_grid_writer(void)
     api_buf_free(&b);
 }
 
-static void test_read_file_missing(void)
-{
-    char *t = NULL;
-    size_t n;
-    struct api_error e;
-    CHECK(!api_read_file("tests/data/no-such-file.obj", &t, &n, &e) && t == NULL,
-          "missing file fails");
-}
-
 int main(int argc, char **argv)
 {
     static const struct test_case cases[] = {
@@ -319,7 +310,6 @@ int main(int argc, char **argv)
         {"directions: text and JSON, count must match, bad forms refused", test_directions},
         {"OBJ writer: read back unchanged, vt exact", test_obj_writer_roundtrip},
         {"grid writer: rows x cols vertices, CCW quads, vt on the lattice", test_grid_writer},
-        {"read_file: a missing file fails cleanly", test_read_file_missing},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }

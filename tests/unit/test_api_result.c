@@ -6,7 +6,7 @@
  * null without a grid. Needs the core: a failing ap_parameterize fails the
  * test with the core's detail instead of crashing.
  */
-#include "api/request.h"
+#include "api/result_json.h"
 #include "tests/support/testlib.h"
 
 #include <cjson/cJSON.h>

@@ -71,14 +71,7 @@ static int run(const char *const *args, const char *in, const char *out, const c
 
 static char *slurp(const char *path, size_t *len)
 {
-    char *t = NULL;
-    size_t n = 0;
-    struct api_error e;
-    if (!api_read_file(path, &t, &n, &e))
-        return NULL;
-    if (len)
-        *len = n;
-    return t;
+    return test_read_file(path, len);
 }
 
 static int count_lines(const char *path)

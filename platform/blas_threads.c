@@ -1,5 +1,5 @@
 /*
- * blas.c -- one BLAS thread per solve.
+ * blas_threads.c -- one BLAS thread per solve.
  *
  * UMFPACK calls BLAS (dgemm, dtrsm) during factorization. With several
  * workers each running its own solve, an OpenBLAS that also spreads every
@@ -10,12 +10,12 @@
  * link against OpenBLAS is needed, and with another BLAS (reference BLAS
  * via Debian alternatives) the symbol is absent and nothing happens.
  */
-#include "server/blas.h"
+#include "platform/blas_threads.h"
 
 #include <dlfcn.h>
 #include <stddef.h>
 
-bool srv_blas_single_thread(void)
+bool platform_blas_single_thread(void)
 {
     void *self = dlopen(NULL, RTLD_NOW);
     if (!self)
