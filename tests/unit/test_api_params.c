@@ -6,7 +6,6 @@
  * and the bounds of the engine's options are the core's (ap_options_check
  * accepts exactly what the rows accept).
  */
-#include "api/output.h"
 #include "api/params.h"
 #include "core/ap.h"
 #include "tests/support/testlib.h"
@@ -169,39 +168,6 @@ static void test_bounds_are_the_cores(void)
     }
 }
 
-static void test_output_negotiation(void)
-{
-    static const struct {
-        int output; /* index into api_output_names, -1 = none */
-        const char *accept;
-        const char *what; /* NULL: 406 */
-    } t[] = {
-        {-1, NULL, "json"},
-        {-1, "*/*", "json"},
-        {-1, "application/json", "json"},
-        {-1, "application/problem+json", "json"},
-        {-1, "model/obj", "mesh"},
-        {-1, "application/json, model/obj;q=0.5", "mesh"},
-        {-1, "text/html", NULL},
-        {0, "model/obj", NULL},
-        {1, "model/*", "mesh"},
-        {2, NULL, "mesh"},
-        {3, "model/obj", "grid"},
-        {3, "application/json", NULL},
-    };
-    for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
-        struct api_error e;
-        memset(&e, 0, sizeof e);
-        int f = api_output_negotiate(t[i].output, t[i].accept, &e);
-        if (!t[i].what) {
-            CHECK(f < 0 && e.code == API_CODE_NOT_ACCEPTABLE, "case %zu: got %d", i, f);
-            continue;
-        }
-        CHECK(f >= 0 && strcmp(api_output_formats[f].what, t[i].what) == 0, "case %zu: %s", i,
-              f >= 0 ? api_output_formats[f].what : e.detail);
-    }
-}
-
 int main(int argc, char **argv)
 {
     static const struct test_case cases[] = {
@@ -210,7 +176,6 @@ int main(int argc, char **argv)
         {"OpenAPI parameters and properties are generated from the rows", test_openapi_pieces},
         {"a value's text and JSON forms agree", test_text_and_json_agree},
         {"the table accepts exactly what ap_options_check() accepts", test_bounds_are_the_cores},
-        {"output negotiation: ?output= and Accept", test_output_negotiation},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }

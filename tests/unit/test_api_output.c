@@ -1,0 +1,95 @@
+/*
+ * test_api_output.c -- the output-format table: content negotiation from
+ * ?output= and Accept (api_output_negotiate), the grid requirement, and
+ * every row rendering through api_render().
+ */
+#include "api/output.h"
+#include "tests/support/testlib.h"
+
+#include <string.h>
+
+static void test_output_negotiation(void)
+{
+    static const struct {
+        int output; /* index into api_output_names, -1 = none */
+        const char *accept;
+        const char *what; /* NULL: 406 */
+    } t[] = {
+        {-1, NULL, "json"},
+        {-1, "*/*", "json"},
+        {-1, "application/json", "json"},
+        {-1, "application/problem+json", "json"},
+        {-1, "model/obj", "mesh"},
+        {-1, "application/json, model/obj;q=0.5", "mesh"},
+        {-1, "text/html", NULL},
+        {0, "model/obj", NULL},
+        {1, "model/*", "mesh"},
+        {2, NULL, "mesh"},
+        {3, "model/obj", "grid"},
+        {3, "application/json", NULL},
+    };
+    for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
+        struct api_error e;
+        memset(&e, 0, sizeof e);
+        int f = api_output_negotiate(t[i].output, t[i].accept, &e);
+        if (!t[i].what) {
+            CHECK(f < 0 && e.code == API_CODE_NOT_ACCEPTABLE, "case %zu: got %d", i, f);
+            continue;
+        }
+        CHECK(f >= 0 && strcmp(api_output_formats[f].what, t[i].what) == 0, "case %zu: %s", i,
+              f >= 0 ? api_output_formats[f].what : e.detail);
+    }
+}
+
+/* A row that needs the grid refuses a request without one. */
+static void test_grid_required(void)
+{
+    struct api_request r;
+    struct api_error e;
+    api_request_init(&r);
+    for (int f = 0; f < api_output_format_count; f++) {
+        bool ok = api_output_check(f, &r, &e);
+        CHECK(ok == !api_output_formats[f].needs_grid, "%s: %d", api_output_formats[f].what, ok);
+        CHECK(ok || e.code == API_CODE_BAD_PARAMETER, "%s: code", api_output_formats[f].what);
+    }
+    CHECK(api_request_set_param(&r, "grid", "4x4", API_IN_QUERY, &e), "grid");
+    for (int f = 0; f < api_output_format_count; f++)
+        CHECK(api_output_check(f, &r, &e), "%s with a grid", api_output_formats[f].what);
+    api_request_free(&r);
+}
+
+/* Every row renders a solved request; each has a CLI option and a media type. */
+static void test_every_row_renders(void)
+{
+    static const char body[] = "{\"mesh\": {\"vertices\": [[0,0,0],[1,0,0],[1,1,0],[0,1,0],"
+                               "[0.5,0.5,0.2]], \"faces\": [[0,1,4],[1,2,4],[2,3,4],[3,0,4]]},"
+                               " \"grid\": [3, 3]}";
+    struct api_request r;
+    struct api_solution s;
+    struct api_error e;
+    api_request_init(&r);
+    CHECK(api_request_from_json(&r, body, strlen(body), &e), "%s", e.detail);
+    CHECK(api_solve(&r, NULL, &s, &e), "%s", e.detail);
+    for (int f = 0; f < api_output_format_count; f++) {
+        struct api_buf b;
+        api_buf_init(&b);
+        CHECK(api_render(f, &r, &s, &b, &e) && b.len > 0, "%s renders", api_output_formats[f].what);
+        CHECK(api_output_formats[f].media_type && strchr(api_output_formats[f].media_type, '/'),
+              "%s: media type", api_output_formats[f].what);
+        CHECK(api_params[api_output_formats[f].cli_param].where == API_IN_CLI,
+              "%s: its option is the CLI's", api_output_formats[f].what);
+        api_buf_free(&b);
+    }
+    api_solution_free(&s);
+    api_request_free(&r);
+}
+
+int main(int argc, char **argv)
+{
+    static const struct test_case cases[] = {
+        {"output negotiation: ?output= and Accept", test_output_negotiation},
+        {"a grid row needs the grid parameter", test_grid_required},
+        {"every row renders, with a media type and a CLI option", test_every_row_renders},
+    };
+    return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
+}
