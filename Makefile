@@ -115,5 +115,9 @@ clean:
 
 -include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)
 
+# testlib.c finds tests/data/meshes from any working directory, as a last
+# resort at the path of the sources it was built from.
+$(BUILD)/obj/tests/support/testlib.o: CPPFLAGS += -DAP_SOURCE_DIR='"$(CURDIR)"'
+
 # server/openapi.c embeds server/openapi.json with .incbin, which -MMD cannot see.
 $(BUILD)/obj/server/openapi.o: server/openapi.json

@@ -15,7 +15,7 @@
 # one 100k-vertex request by curl (median of several) against the CLI on the
 # same mesh and options.
 #
-# Environment: BUILD (build), AP_MESHES (../shared/meshes), BENCH_SIZES
+# Environment: BUILD (build), AP_MESHES (tests/data/meshes), BENCH_SIZES
 # ("10000 100000 1000000"), BENCH_RUNS (5), BENCH_RUNS_LARGE (3, for
 # >= 500k vertices), BENCH_HTTP_RUNS (7, the 100k requests and CLI runs,
 # interleaved), BENCH_BETA_FACTOR (10), BENCH_WRK_SECONDS (10),
@@ -23,7 +23,7 @@
 
 BUILD=${BUILD:-build}
 root=$(cd "$(dirname "$0")/../.." && pwd)
-MESHES=${AP_MESHES:-$root/../shared/meshes}
+MESHES=${AP_MESHES:-$root/tests/data/meshes}
 SIZES=${BENCH_SIZES:-"10000 100000 1000000"}
 RUNS=${BENCH_RUNS:-5}
 RUNS_LARGE=${BENCH_RUNS_LARGE:-3}
@@ -112,7 +112,7 @@ for f in "$MESHES"/*.obj; do
     fi
     mesh_list="$mesh_list $name"
 done
-[ -f "$MESHES/bunny_patch_2k.obj" ] || echo "bench: no shared meshes in $MESHES (set AP_MESHES)"
+[ -f "$MESHES/bunny_patch_2k.obj" ] || echo "bench: no test meshes in $MESHES (set AP_MESHES)"
 
 # ---------------------------------------------------------------- core
 # run_cli NAME MESH DIRS BETA -> runs the CLI once under peak_rss, appends a

@@ -34,7 +34,7 @@ NGINX_BIN=${NGINX_BIN:-/usr/sbin/nginx}
 unset NGINX   # nginx reads $NGINX as a list of inherited sockets
 CONF_SRC=$ROOT/docker/nginx.conf
 MESH=$ROOT/examples/patch.obj
-[ -f "$MESH" ] || MESH=$ROOT/../shared/meshes/nefertiti.obj
+[ -f "$MESH" ] || MESH=$ROOT/tests/data/meshes/nefertiti.obj
 REQUESTS=${SCALEOUT_REQUESTS:-300}
 CONC=${SCALEOUT_CONCURRENCY:-8}
 OVERLOAD=${SCALEOUT_OVERLOAD:-48}

@@ -3,10 +3,13 @@
  */
 #include "tests/support/testlib.h"
 
+#include <limits.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 static int current_failures;
 
@@ -44,10 +47,50 @@ int test_main(int argc, char **argv, const struct test_case *cases, int ncases)
     return failed ? 1 : 0;
 }
 
+#define MESHES_SUBDIR "tests/data/meshes"
+
+static bool is_dir(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0 && S_ISDIR(sb.st_mode);
+}
+
+/* Walks up from the directory of the running binary (build/tests/test_x,
+ * build/check/tests/test_x, ...) to the first ancestor holding the meshes. */
+static bool meshes_above_binary(char *out, size_t size)
+{
+    char exe[PATH_MAX], dir[PATH_MAX + sizeof MESHES_SUBDIR];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n <= 0)
+        return false;
+    exe[n] = '\0';
+    for (char *slash = strrchr(exe, '/'); slash; slash = strrchr(exe, '/')) {
+        *slash = '\0';
+        snprintf(dir, sizeof dir, "%s/%s", exe, MESHES_SUBDIR);
+        if (is_dir(dir) && strlen(dir) < size) {
+            memcpy(out, dir, strlen(dir) + 1);
+            return true;
+        }
+    }
+    return false;
+}
+
 const char *test_meshes_dir(void)
 {
+    static char found[PATH_MAX];
     const char *d = getenv("AP_MESHES");
-    return d && *d ? d : "../shared/meshes";
+
+    if (d && *d)
+        return d;
+    if (is_dir(MESHES_SUBDIR)) /* tests/run.sh runs from the repository root */
+        return MESHES_SUBDIR;
+    if (found[0] || meshes_above_binary(found, sizeof found))
+        return found;
+#ifdef AP_SOURCE_DIR
+    if (is_dir(AP_SOURCE_DIR "/" MESHES_SUBDIR))
+        return AP_SOURCE_DIR "/" MESHES_SUBDIR;
+#endif
+    return MESHES_SUBDIR; /* missing: the callers' messages name this path */
 }
 
 const char *test_build_dir(void)

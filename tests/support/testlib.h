@@ -31,8 +31,9 @@ void test_fail_at(const char *file, int line, const char *cond, const char *fmt,
  * only tests whose name contains it. */
 int test_main(int argc, char **argv, const struct test_case *cases, int ncases);
 
-/* The shared meshes folder (../shared/meshes from the repository root, or
- * $AP_MESHES). */
+/* The real test meshes: $AP_MESHES if set, else the repository's
+ * tests/data/meshes, found from the working directory, then upwards from the
+ * test binary, then at the source path compiled in (AP_SOURCE_DIR). */
 const char *test_meshes_dir(void);
 /* The repository root's build directory ($BUILD or "build"). */
 const char *test_build_dir(void);
