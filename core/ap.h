@@ -6,7 +6,7 @@
  * [G]   I. Guskov, "An anisotropic mesh parameterization scheme".
  * [F97] M. S. Floater, "Parametrization and smooth approximation of surface
  *       triangulations", CAGD 14 (1997).
- * [N]   shared/PAPER-NOTES.md, the conventions this code follows.
+ * [N]   docs/conventions.md, the conventions this code follows.
  *
  * The core is pure C11 numerics: no I/O, no threads, no globals; every entry
  * point is reentrant. Vertex and face ids are 0-based ints.

@@ -1,7 +1,7 @@
 /*
  * boundary.c -- the boundary loop onto the unit square.
  *
- * [N] shared/PAPER-NOTES.md, "Corners" and "Boundary loop".
+ * [N] docs/conventions.md, "Corners" and "Boundary loop".
  * [F97] M. S. Floater (1997), §5: the boundary is mapped to a convex polygon
  *       by chord length.
  *

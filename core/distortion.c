@@ -3,7 +3,7 @@
  *
  * [S01] P. Sander, J. Snyder, S. Gortler, H. Hoppe, "Texture mapping
  *       progressive meshes", SIGGRAPH 2001, §3 (L2 and L∞ stretch).
- * [N]   shared/PAPER-NOTES.md, "Validity" (tau).
+ * [N]   docs/conventions.md, "Validity" (tau).
  *
  * Per face, with p_k its 3D corners, (s_k, t_k) its UV corners and A its
  * signed UV area (true area, half the cross product):

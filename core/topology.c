@@ -2,7 +2,7 @@
  * topology.c -- validation of a triangle patch, then the one-rings, boundary
  * loop and interior numbering every later stage reads.
  *
- * [N] shared/PAPER-NOTES.md, "Orientation" and "Boundary loop".
+ * [N] docs/conventions.md, "Orientation" and "Boundary loop".
  * [G] I. Guskov, "An anisotropic mesh parameterization scheme", §2.1: the
  *     one-ring v_0..v_{n-1} of a vertex v̄ and its ring triangles t_k.
  *

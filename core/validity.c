@@ -1,7 +1,7 @@
 /*
  * validity.c -- flipped, degenerate and ear faces of a UV map.
  *
- * [N] shared/PAPER-NOTES.md, "Validity" and "Ears".
+ * [N] docs/conventions.md, "Validity" and "Ears".
  *
  * area     the true UV signed area of a face, (b-a) x (c-a) / 2 (the paper's
  *          S_ijk / 2), positive for counter-clockwise

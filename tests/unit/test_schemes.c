@@ -4,7 +4,7 @@
  *
  * [G]   I. Guskov, "An anisotropic mesh parameterization scheme".
  * [F97] M. S. Floater, CAGD 14 (1997).
- * [N]   shared/PAPER-NOTES.md.
+ * [N]   docs/conventions.md.
  *
  * planar reproduction   floater and floater1997 reproduce a planar
  *                       triangulation whose boundary is fixed at its own

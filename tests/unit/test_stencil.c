@@ -4,7 +4,7 @@
  *
  * [G]   I. Guskov, "An anisotropic mesh parameterization scheme".
  * [F97] M. S. Floater, CAGD 14 (1997).
- * [N]   shared/PAPER-NOTES.md.
+ * [N]   docs/conventions.md.
  *
  * c1..c4   Δ² on (v1, v2, v3, v4)                       [G §2.1]
  * d0..d2   f_[1],h on (v0, v1, v2)                      [G §3.1]

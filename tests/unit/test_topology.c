@@ -2,7 +2,7 @@
  * test_topology.c -- mesh validation, one-rings, the boundary loop and its
  * placement on the unit square (core/topology.c, core/boundary.c).
  *
- * [N] shared/PAPER-NOTES.md, "Orientation", "Boundary loop", "Corners".
+ * [N] docs/conventions.md, "Orientation", "Boundary loop", "Corners".
  *
  * Every validation error is read from a fixture in tests/data (with the
  * tests' own OBJ reader, tests/support/mesh_load: the api/ reader is not used

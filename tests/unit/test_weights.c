@@ -3,7 +3,7 @@
  * weights of every scheme, on the shared real meshes with a radial field.
  *
  * [G] I. Guskov, "An anisotropic mesh parameterization scheme".
- * [N] shared/PAPER-NOTES.md.
+ * [N] docs/conventions.md.
  *
  * affineness   Σ_s α_s = 1 at every interior vertex       [G §2], eq. (3)
  * positivity   α_s > 0 for every scheme but anisotropic   [G §2.2, §3.2]
