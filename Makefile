@@ -19,7 +19,7 @@ CPPFLAGS += -I. -I/usr/include/suitesparse
 CORE_LIBS   = -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm
 API_LIBS    = -lcjson
 SERVER_LIBS = -lmicrohttpd -lpthread
-TEST_LIBS   = -lcurl -lpthread
+TEST_LIBS   = -lcurl -lpthread -lquadmath
 
 CORE_SRC   = $(wildcard core/*.c)
 API_SRC    = $(wildcard api/*.c)
