@@ -22,9 +22,12 @@
  */
 #include "core/remesh.h"
 
+#include <assert.h>
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
+
+#include "core/uv_area.h"
 
 #define BARY_TOL 1e-12
 
@@ -153,16 +156,21 @@ static enum ap_status index_build(const struct ap_mesh *m, const double *uv, str
 }
 
 /* Barycentrics of (x, y) in face t; false when the face is degenerate or
- * the point is outside (any coordinate < -BARY_TOL). */
+ * the point is outside (any coordinate < -BARY_TOL). Each coordinate is the
+ * ratio of its own sub-triangle's area, every area based at its best corner
+ * (ap_uv_area2): one common base corner, and l0 = 1 - l1 - l2, would lose
+ * log10(aspect) digits on the thin UV triangles a large β makes, right where
+ * BARY_TOL decides between neighbours. */
 static bool contains(const double *uv, const int *t, double x, double y, double *bary)
 {
     const double *a = uv + 2 * (size_t)t[0], *b = uv + 2 * (size_t)t[1], *c = uv + 2 * (size_t)t[2];
-    double det = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+    const double p[2] = {x, y};
+    double det = ap_uv_area2(a, b, c);
     if (det == 0.0)
         return false;
-    double l1 = ((x - a[0]) * (c[1] - a[1]) - (y - a[1]) * (c[0] - a[0])) / det;
-    double l2 = ((b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0])) / det;
-    double l0 = 1.0 - l1 - l2;
+    double l0 = ap_uv_area2(p, b, c) / det;
+    double l1 = ap_uv_area2(a, p, c) / det;
+    double l2 = ap_uv_area2(a, b, p) / det;
     if (!(l0 >= -BARY_TOL && l1 >= -BARY_TOL && l2 >= -BARY_TOL))
         return false;
     bary[0] = l0;
@@ -335,6 +343,7 @@ enum ap_status ap_remesh_grid(const struct ap_mesh *m, const double *uv, int row
             }
             if (face < 0)
                 face = nearest(m, uv, &ix, x, y, stamp, (int)s, b);
+            assert(face >= 0 && face < m->nf); /* some face is always nearest */
             const int *t = m->tri + 3 * (size_t)face;
             for (int c = 0; c < 3; c++)
                 g->points[3 * s + c] = b[0] * m->xyz[3 * (size_t)t[0] + c] +

@@ -23,10 +23,14 @@ double ap_signed_area2(const double a[2], const double b[2], const double c[2])
 void ap_second_difference(const double p[4][2], double c[4])
 {
     double e = hypot(p[1][0] - p[2][0], p[1][1] - p[2][1]);
+    /* S314 and S241 as their cyclic rotations S143 and S124, based at v1 like
+     * S123: in the weights v1 = ξ(v̄) = 0, whose differences are exact, and it
+     * is the obtuse corner when S314 or S241 nearly vanishes (a ray close to
+     * v3 or v2), the base that loses least. */
     double S123 = ap_signed_area2(p[0], p[1], p[2]);
     double S432 = ap_signed_area2(p[3], p[2], p[1]);
-    double S314 = ap_signed_area2(p[2], p[0], p[3]);
-    double S241 = ap_signed_area2(p[1], p[3], p[0]);
+    double S314 = ap_signed_area2(p[0], p[3], p[2]);
+    double S241 = ap_signed_area2(p[0], p[1], p[3]);
 
     c[0] = e / S123;
     c[1] = -e * S314 / (S123 * S432);

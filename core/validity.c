@@ -20,6 +20,8 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "core/uv_area.h"
+
 #define OUTSIDE_TOL 1e-9
 
 static bool is_ear(const unsigned char *side_mask, const int *f)
@@ -27,16 +29,18 @@ static bool is_ear(const unsigned char *side_mask, const int *f)
     return side_mask && (side_mask[f[0]] & side_mask[f[1]] & side_mask[f[2]]) != 0;
 }
 
+/* Based at the corner opposite the longest edge (ap_uv_area2): a long thin UV
+ * triangle then keeps the digits that decide flipped against degenerate. */
 static double uv_area(const double *uv, const int *f)
 {
     const double *a = uv + 2 * (size_t)f[0], *b = uv + 2 * (size_t)f[1], *c = uv + 2 * (size_t)f[2];
-    return 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+    return 0.5 * ap_uv_area2(a, b, c);
 }
 
 enum ap_status ap_validity_check(const struct ap_mesh *m, const double *uv,
                                  const unsigned char *side_mask, struct ap_validity *v)
 {
-    double tau = 1e-10 / (m->nf > 0 ? m->nf : 1);
+    double tau = ap_area_tolerance(m->nf);
     int ears = 0;
 
     v->flipped = 0;
