@@ -22,14 +22,17 @@
  */
 #include "core/boundary.h"
 
+#include <assert.h>
 #include <math.h>
 #include <string.h>
 
+#include "core/vec3.h"
+
 static double edge_length(const double *xyz, int a, int b)
 {
-    const double *p = xyz + 3 * a, *q = xyz + 3 * b;
-    double d0 = q[0] - p[0], d1 = q[1] - p[1], d2 = q[2] - p[2];
-    return sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+    double d[3];
+    sub3(xyz + 3 * b, xyz + 3 * a, d);
+    return norm3(d);
 }
 
 /* Loop positions of the default corners. */
@@ -111,8 +114,7 @@ enum ap_status ap_boundary_to_square(const struct ap_mesh *m, const struct ap_to
     int nb, q[5], base;
     enum ap_status st;
 
-    if (!m || !t || !t->loop || !uv || !side_mask)
-        return ap_error_set(err, AP_EINVAL, -1, "no mesh, topology or output arrays");
+    assert(m && t && t->loop && uv && side_mask);
     nb = t->n_boundary;
     if (nb < 4)
         return ap_error_set(err, AP_ECORNERS, -1,
@@ -130,6 +132,8 @@ enum ap_status ap_boundary_to_square(const struct ap_mesh *m, const struct ap_to
         base = 0;
     }
     q[4] = nb;
+    for (int i = 0; i < 4; i++)
+        assert(q[i] < q[i + 1]); /* four distinct corners in loop order */
 
     memset(side_mask, 0, (size_t)t->nv);
     for (int i = 0; i < 4; i++) {

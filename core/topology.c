@@ -37,11 +37,14 @@
  */
 #include "core/topology.h"
 
+#include <assert.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "core/vec3.h"
 
 #define ZERO_AREA_REL 1e-14 /* twice-area <= 1e-14 * scale^2 is zero [topology.h] */
 #define LIST_MAX      8     /* ids listed in one detail line */
@@ -117,17 +120,20 @@ static enum ap_status check_faces(const struct ap_mesh *m, double *scale, struct
                             "face %d (%d, %d, %d) uses vertex %d twice", repeated, r[0], r[1], r[2],
                             r[0] == r[1] || r[0] == r[2] ? r[0] : r[1]);
     }
-    double d0 = hi[0] - lo[0], d1 = hi[1] - lo[1], d2 = hi[2] - lo[2];
-    double s = sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+    double diag[3];
+    sub3(hi, lo, diag);
+    double s = norm3(diag);
     double tol = ZERO_AREA_REL * s * s;
     for (int f = 0; f < m->nf; f++) {
         const double *p = x + 3 * tri[3 * f], *q = x + 3 * tri[3 * f + 1],
                      *r = x + 3 * tri[3 * f + 2];
-        double u[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
-        double w[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
-        double n0 = u[1] * w[2] - u[2] * w[1], n1 = u[2] * w[0] - u[0] * w[2],
-               n2 = u[0] * w[1] - u[1] * w[0];
-        double a2 = sqrt(n0 * n0 + n1 * n1 + n2 * n2);
+        double u[3], w[3], n[3];
+        /* Based at the first corner whatever the shape: the rounding error,
+         * about 3 eps |u| |w| <= 7e-16 scale², stays 15 times below tol. */
+        sub3(q, p, u);
+        sub3(r, p, w);
+        cross3(u, w, n);
+        double a2 = norm3(n);
         if (!(a2 > tol))
             return ap_error_set(err, AP_EZEROAREA, f,
                                 "face %d (%d, %d, %d) has zero area: twice its area is %.3g, "
@@ -477,6 +483,51 @@ static int *shrink(int *p, size_t n)
     return q ? q : p;
 }
 
+/* The arrays of T for nv vertices and h = 3F corners, or false. Rings hold
+ * h + n_boundary <= h + nv entries; the fans wait in ring_face[nv ..] until
+ * their own ring replaces them. The interior numbering arrays serve as the
+ * neighbour-indexed scratch until the end: fresh pages are costly, reused
+ * ones are not. */
+static bool alloc_topology(struct ap_topology *T, int nv, int h)
+{
+    T->ring_start = malloc((size_t)(nv + 1) * sizeof *T->ring_start);
+    T->ring_face = malloc((size_t)(h + nv) * sizeof *T->ring_face);
+    T->ring_vert = malloc((size_t)(h + nv) * sizeof *T->ring_vert);
+    T->is_boundary = calloc((size_t)nv, sizeof *T->is_boundary);
+    T->interior_index = calloc((size_t)nv, sizeof *T->interior_index);
+    T->interior_vertex = calloc((size_t)nv, sizeof *T->interior_vertex);
+    return T->ring_start && T->ring_face && T->ring_vert && T->is_boundary && T->interior_index &&
+           T->interior_vertex;
+}
+
+/* One block for the five maxdeg-int arrays of struct fan; NULL when out of
+ * memory. The caller frees the block (F->a). */
+static int *alloc_fan(struct fan *F, int maxdeg)
+{
+    int *buf = malloc((size_t)5 * (size_t)(maxdeg > 0 ? maxdeg : 1) * sizeof *buf);
+    if (!buf)
+        return NULL;
+    F->a = buf;
+    F->b = F->a + maxdeg;
+    F->f = F->b + maxdeg;
+    F->sa = F->f + maxdeg;
+    F->sb = F->sa + maxdeg;
+    return buf;
+}
+
+/* Rows of the linear system: interior vertices in id order. */
+static void number_interior(struct ap_topology *T)
+{
+    int n = 0;
+    for (int v = 0; v < T->nv; v++) {
+        T->interior_index[v] = T->is_boundary[v] ? -1 : n;
+        if (!T->is_boundary[v])
+            T->interior_vertex[n++] = v;
+    }
+    assert(n == T->n_interior);
+    T->interior_vertex = shrink(T->interior_vertex, (size_t)n);
+}
+
 enum ap_status ap_topology_build(const struct ap_mesh *m, struct ap_topology *t,
                                  struct ap_error *err)
 {
@@ -485,52 +536,31 @@ enum ap_status ap_topology_build(const struct ap_mesh *m, struct ap_topology *t,
     int *fanbuf = NULL;
     enum ap_status st;
     double scale = 0.0;
-    int nv, h, nb, maxdeg, unreferenced;
+    int nb, maxdeg, unreferenced;
 
+    assert(m && t);
     memset(&T, 0, sizeof T);
-    if (!t)
-        return ap_error_set(err, AP_EINVAL, -1, "no topology to fill");
     memset(t, 0, sizeof *t);
-    if (!m)
-        return ap_error_set(err, AP_EINVAL, -1, "no mesh");
     st = check_faces(m, &scale, err);
     if (st != AP_OK)
         return st;
 
-    nv = m->nv;
-    h = 3 * m->nf;
-    T.nv = nv;
+    T.nv = m->nv;
     T.nf = m->nf;
     T.scale = scale;
-    /* rings hold h + n_boundary <= h + nv entries; the fans wait in
-     * ring_face[nv ..] until their own ring replaces them. The interior
-     * numbering arrays serve as the neighbour-indexed scratch until the end:
-     * fresh pages are costly, reused ones are not. */
-    T.ring_start = malloc((size_t)(nv + 1) * sizeof *T.ring_start);
-    T.ring_face = malloc((size_t)(h + nv) * sizeof *T.ring_face);
-    T.ring_vert = malloc((size_t)(h + nv) * sizeof *T.ring_vert);
-    T.is_boundary = calloc((size_t)nv, sizeof *T.is_boundary);
-    T.interior_index = calloc((size_t)nv, sizeof *T.interior_index);
-    T.interior_vertex = calloc((size_t)nv, sizeof *T.interior_vertex);
-    if (!T.ring_start || !T.ring_face || !T.ring_vert || !T.is_boundary || !T.interior_index ||
-        !T.interior_vertex)
+    if (!alloc_topology(&T, m->nv, 3 * m->nf))
         goto out_of_memory;
-    build_fans(m, T.ring_start, T.ring_face + nv, &maxdeg, &unreferenced);
-    fanbuf = malloc((size_t)5 * (size_t)(maxdeg > 0 ? maxdeg : 1) * sizeof *fanbuf);
+    build_fans(m, T.ring_start, T.ring_face + m->nv, &maxdeg, &unreferenced);
+    fanbuf = alloc_fan(&F, maxdeg);
     if (!fanbuf)
         goto out_of_memory;
-    F.a = fanbuf;
-    F.b = F.a + maxdeg;
-    F.f = F.b + maxdeg;
-    F.sa = F.f + maxdeg;
-    F.sb = F.sa + maxdeg;
 
     st = build_rings(m, &T, &F, T.interior_index, T.interior_vertex, unreferenced, err);
     if (st != AP_OK)
         goto cleanup;
     nb = T.n_boundary;
-    T.ring_face = shrink(T.ring_face, (size_t)(h + nb));
-    T.ring_vert = shrink(T.ring_vert, (size_t)(h + nb));
+    T.ring_face = shrink(T.ring_face, (size_t)(3 * m->nf + nb));
+    T.ring_vert = shrink(T.ring_vert, (size_t)(3 * m->nf + nb));
     st = check_connected(&T, T.interior_vertex, T.interior_index, err);
     if (st != AP_OK)
         goto cleanup;
@@ -541,13 +571,7 @@ enum ap_status ap_topology_build(const struct ap_mesh *m, struct ap_topology *t,
     st = walk_loop(m, &T, T.interior_index, err);
     if (st != AP_OK)
         goto cleanup;
-
-    for (int v = 0, n = 0; v < nv; v++) {
-        T.interior_index[v] = T.is_boundary[v] ? -1 : n;
-        if (!T.is_boundary[v])
-            T.interior_vertex[n++] = v;
-    }
-    T.interior_vertex = shrink(T.interior_vertex, (size_t)(nv - nb));
+    number_interior(&T);
     *t = T;
     goto cleanup;
 
