@@ -163,48 +163,49 @@ static void test_stretch_coefficients_identity(void)
     }
 }
 
+/* Builds the scan ring, evaluates β_max of its centre through
+ * ap_parameterize() and in quad precision, checks that they agree to rel and
+ * returns the relative error (NaN when either evaluation failed). */
+static double check_beta_max(double corner, enum shape shape, double rel)
+{
+    struct scan_ring g;
+    struct ring_quad q;
+    double b = NAN;
+    scan_ring(corner, shape, &g);
+    int rc = ring_quad_evaluate(NR, g.xc, g.x, g.h, &q);
+    CHECK(rc == 0, "reference refused the ring");
+    CHECK(rc != 0 || fabs(q.theta_min / corner - 1) < 0.01 || corner > 0.05,
+          "thinnest corner %.3g rad, meant %g", q.theta_min, corner);
+    CHECK(isfinite(q.beta_max) && q.beta_max > 0, "reference β_max %g", q.beta_max);
+    CHECK(fan_beta_max(&g, &b) == AP_OK, "ap_parameterize failed");
+    double e = rel_err(b, q.beta_max);
+    CHECK(e <= rel, "%s corner %g rad: β_max %.17g, quad %.17g, relative error %.2g",
+          shape_name(shape), corner, b, q.beta_max, e);
+    return e;
+}
+
 /* On rings with no thin corner the double pipeline and the reference agree
  * to rounding: the reference evaluates the same formulas. */
 static void test_reference_agrees_on_ordinary_rings(void)
 {
     static const double corners[] = {0.6, 0.3, 0.1};
-    for (int s = CAP; s <= NEEDLE; s++) {
-        for (size_t i = 0; i < sizeof corners / sizeof *corners; i++) {
-            struct scan_ring g;
-            struct ring_quad q;
-            double b = NAN;
-            scan_ring(corners[i], (enum shape)s, &g);
-            CHECK(ring_quad_evaluate(NR, g.xc, g.x, g.h, &q) == 0, "reference refused the ring");
-            CHECK(fan_beta_max(&g, &b) == AP_OK, "ap_parameterize failed");
-            CHECK(isfinite(q.beta_max) && q.beta_max > 0, "reference β_max %g", q.beta_max);
-            CHECK(rel_err(b, q.beta_max) <= 1e-13, "%s corner %g: β_max %.17g, quad %.17g",
-                  shape_name((enum shape)s), corners[i], b, q.beta_max);
-        }
-    }
+    for (int s = CAP; s <= NEEDLE; s++)
+        for (size_t i = 0; i < sizeof corners / sizeof *corners; i++)
+            check_beta_max(corners[i], (enum shape)s, 1e-13);
 }
 
 /* [N] "Direction field": per-vertex β_max of a vertex whose ring has a
  * corner of 5e-6 rad (as on a real scan) and of 1e-6 rad, to 1e-9 relative
- * of the quad evaluation. The Gram determinant g11 g22 - g12² gave 2.6e-5 and
- * 3.6e-4 here. */
+ * of the quad evaluation. With the Gram determinant as g11 g22 - g12² the
+ * errors were 2.5e-5 and 3.6e-4 (cap), 1.6e-5 and 3.2e-4 (needle). */
 static void test_beta_max_on_sliver_rings(void)
 {
     static const double corners[] = {5e-6, 1e-6};
     for (int s = CAP; s <= NEEDLE; s++) {
         for (size_t i = 0; i < sizeof corners / sizeof *corners; i++) {
-            struct scan_ring g;
-            struct ring_quad q;
-            double b = NAN;
-            scan_ring(corners[i], (enum shape)s, &g);
-            CHECK(ring_quad_evaluate(NR, g.xc, g.x, g.h, &q) == 0, "reference refused the ring");
-            CHECK(fabs(q.theta_min / corners[i] - 1) < 0.01, "thinnest corner %.3g rad",
-                  q.theta_min);
-            CHECK(fan_beta_max(&g, &b) == AP_OK, "ap_parameterize failed");
-            double e = rel_err(b, q.beta_max);
-            CHECK(e <= 1e-9, "%s corner %g rad: β_max %.17g, quad %.17g, relative error %.2g",
-                  shape_name((enum shape)s), corners[i], b, q.beta_max, e);
-            printf("# %-6s corner %.3g rad: β_max %.10g, relative error %.2g\n",
-                   shape_name((enum shape)s), q.theta_min, b, e);
+            double e = check_beta_max(corners[i], (enum shape)s, 1e-9);
+            printf("# %-6s corner %g rad: β_max relative error %.2g\n", shape_name((enum shape)s),
+                   corners[i], e);
         }
     }
 }
