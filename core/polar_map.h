@@ -18,7 +18,9 @@ double ap_polar_map(int n, const double xc[3], const double *x_ring, double *xi,
 
 /* The coordinates of the 3D vector h3 on ring triangle (x̄, x_k, x_{k+1}) in
  * its edge basis [N] "Direction field": least squares h3 ≈ a (x_k - x̄) +
- * b (x_{k+1} - x̄), ab = (a, b), each to a few ulps even on a sliver corner.
+ * b (x_{k+1} - x̄), ab = (a, b), to a few ulps of the exact fit to the
+ * rounded edges x_k - x̄ (exact themselves when the ring is small next to its
+ * coordinates), however thin the corner.
  * The direction in the polar map is then a ξ_k + b ξ_{k+1}, and the stretch
  * coefficients of [G §3.1] on (v̄, v_k, v_{k+1}) are exactly d0 = -(a + b),
  * d1 = a, d2 = b (f_[1],h of a linear function is its change along h), with
