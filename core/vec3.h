@@ -60,17 +60,19 @@ static inline void cross3_accurate(const double a[3], const double b[3], double 
  * rule on the normal equations, each 2x2 determinant in its Lagrange form
  * (n = e1 × e2):  g11 g22 - g12² = |n|²,  g22 (e1·h) - g12 (e2·h) = n·(h×e2),
  * g11 (e2·h) - g12 (e1·h) = n·(e1×h). The difference forms lose
- * log10(1/θ²) digits when e1 and e2 are θ apart (11 at θ = 5e-6 rad); these
- * keep all but one or two. ab is NaN when e1 ∥ e2. */
+ * log10(1/θ²) digits when e1 and e2 are θ apart (11 at θ = 5e-6 rad). Only n
+ * needs the accurate cross product: e1 and e2 are the nearly parallel pair
+ * (a needle, where no choice of edges avoids it); h is not. ab is NaN when
+ * e1 ∥ e2. */
 static inline void plane_coordinates(const double e1[3], const double e2[3], const double h[3],
                                      double ab[2])
 {
     double n[3], c[3], nn;
     cross3_accurate(e1, e2, n);
     nn = dot3(n, n);
-    cross3_accurate(h, e2, c);
+    cross3(h, e2, c);
     ab[0] = dot3(n, c) / nn;
-    cross3_accurate(e1, h, c);
+    cross3(e1, h, c);
     ab[1] = dot3(n, c) / nn;
 }
 
