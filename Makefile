@@ -19,7 +19,7 @@ CPPFLAGS += -I. -I/usr/include/suitesparse
 CORE_LIBS   = -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm
 API_LIBS    = -lcjson -lpthread
 SERVER_LIBS = -lmicrohttpd -lpthread
-TEST_LIBS   = -lcurl -lpthread
+TEST_LIBS   = -lcurl -lpthread -lquadmath
 
 CORE_SRC   = $(wildcard core/*.c)
 API_SRC    = $(wildcard api/*.c)
@@ -129,6 +129,10 @@ clean:
 	rm -rf $(BUILD)
 
 -include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)
+
+# testlib.c finds tests/data/meshes from any working directory, as a last
+# resort at the path of the sources it was built from.
+$(BUILD)/obj/tests/support/testlib.o: CPPFLAGS += -DAP_SOURCE_DIR='"$(CURDIR)"'
 
 # server/openapi.c embeds server/openapi.json with .incbin, which -MMD cannot see.
 $(BUILD)/obj/server/openapi.o: server/openapi.json
