@@ -6,12 +6,16 @@
  *
  *   bench_auto                the table
  *   bench_auto sweep          per mesh and grid, RMS over a β x Q lattice
+ *   bench_auto cost MESH.obj  the measurement's cost against one solve, at
+ *                             grids 32, 64 and 256 (medians of 3 runs)
  *
  * The evaluation callback here is one ap_parameterize() per point (clamped
  * scheme, field from core/field_error.c): slow but correct. The plan API
  * will make each β evaluation cheaper; the evaluation count is printed so
  * the time can be projected onto it. Environment: AP_MESHES, BENCH_GRIDS
- * ("32 64").
+ * ("32 64"); research overrides of the search (struct ap_auto_config):
+ * AP_AUTO_RAMP, AP_AUTO_Q, AP_AUTO_BLO, AP_AUTO_BHI, AP_AUTO_SCAN,
+ * AP_AUTO_GOLDEN, AP_AUTO_NALT; of the solve: AP_SCHEME, AP_KAPPA.
  */
 #include <math.h>
 #include <stdio.h>
@@ -51,6 +55,10 @@ static enum ap_status solve_measure(struct ctx *c, const double *dirs, double be
     struct ap_result res;
     ap_options_init(&o);
     o.scheme = AP_SCHEME_CLAMPED;
+    if (getenv("AP_SCHEME")) /* research override */
+        ap_scheme_from_name(getenv("AP_SCHEME"), &o.scheme);
+    if (getenv("AP_KAPPA"))
+        o.clamp_factor = atof(getenv("AP_KAPPA"));
     o.beta = beta;
     o.directions = dirs;
     o.grid_rows = o.grid_cols = c->grid;
@@ -186,8 +194,71 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+static double median3(double a, double b, double c)
+{
+    return fmax(fmin(a, b), fmin(fmax(a, b), c));
+}
+
+/* The approximation figures' cost next to the solve they measure. */
+static int run_cost(const char *path)
+{
+    struct test_mesh tm;
+    if (test_mesh_load_obj(path, &tm) != 0) {
+        fprintf(stderr, "bench_auto: cannot load %s\n", path);
+        return 1;
+    }
+    struct ap_mesh m = test_mesh_view(&tm);
+    struct ap_error err = {0};
+    struct ap_approx_ref *ref = NULL;
+    double t0 = now_ms();
+    if (ap_approx_ref_build(&m, AP_APPROX_SAMPLES, AP_APPROX_COARSE_SAMPLES, AP_APPROX_SEED, &ref,
+                            &err) != AP_OK) {
+        fprintf(stderr, "bench_auto: %s\n", err.detail);
+        return 1;
+    }
+    printf("cost: %s, %d vertices; reference (once) %.0f ms\n", path, m.nv, now_ms() - t0);
+    printf("| grid | solve ms | coarse ms | full ms | + vertex distances ms | coarse/solve | "
+           "full/solve |\n|---|---|---|---|---|---|---|\n");
+    double *vd = malloc(sizeof(double) * (size_t)m.nv);
+    const int grids[] = {32, 64, 256};
+    for (int gi = 0; gi < 3; gi++) {
+        struct ap_options o;
+        struct ap_result res;
+        ap_options_init(&o);
+        o.grid_rows = o.grid_cols = grids[gi];
+        double t[4][3];
+        for (int r = 0; r < 3; r++) {
+            if (ap_parameterize(&m, &o, &res, &err) != AP_OK)
+                break;
+            struct ap_approx a;
+            t[0][r] = res.ms.solve;
+            double t1 = now_ms();
+            ap_approx_measure(ref, &res.grid, AP_APPROX_COARSE, &a, NULL, &err);
+            double t2 = now_ms();
+            ap_approx_measure(ref, &res.grid, AP_APPROX_FULL, &a, NULL, &err);
+            double t3 = now_ms();
+            ap_approx_measure(ref, &res.grid, AP_APPROX_COARSE, &a, vd, &err);
+            t[1][r] = t2 - t1;
+            t[2][r] = t3 - t2;
+            t[3][r] = now_ms() - t3 - t[1][r];
+            ap_result_free(&res);
+        }
+        double md[4];
+        for (int k = 0; k < 4; k++)
+            md[k] = median3(t[k][0], t[k][1], t[k][2]);
+        printf("| %d | %.0f | %.1f | %.1f | %.1f | %.3f | %.3f |\n", grids[gi], md[0], md[1], md[2],
+               md[3], md[1] / md[0], md[2] / md[0]);
+    }
+    free(vd);
+    ap_approx_ref_free(ref);
+    test_mesh_free(&tm);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
+    if (argc > 2 && strcmp(argv[1], "cost") == 0)
+        return run_cost(argv[2]);
     bool sweep = argc > 1 && strcmp(argv[1], "sweep") == 0;
     struct test_mesh_set set;
     int nshared = test_mesh_set_load(test_meshes_dir(), &set);
@@ -214,6 +285,20 @@ int main(int argc, char **argv)
     }
     struct ap_auto_config cfg;
     ap_auto_config_init(&cfg);
+    if (getenv("AP_AUTO_RAMP")) /* research overrides */
+        cfg.ramp = atof(getenv("AP_AUTO_RAMP"));
+    if (getenv("AP_AUTO_Q"))
+        cfg.quantile = atof(getenv("AP_AUTO_Q"));
+    if (getenv("AP_AUTO_BHI"))
+        cfg.beta_hi = atof(getenv("AP_AUTO_BHI"));
+    if (getenv("AP_AUTO_BLO"))
+        cfg.beta_lo = atof(getenv("AP_AUTO_BLO"));
+    if (getenv("AP_AUTO_SCAN"))
+        cfg.scan = atoi(getenv("AP_AUTO_SCAN"));
+    if (getenv("AP_AUTO_GOLDEN"))
+        cfg.golden = atoi(getenv("AP_AUTO_GOLDEN"));
+    if (getenv("AP_AUTO_NALT"))
+        cfg.nalt = atoi(getenv("AP_AUTO_NALT"));
     struct row rows[64];
     int nr = 0;
     for (int gi = 0; gi < ng; gi++)

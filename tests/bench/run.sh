@@ -325,6 +325,9 @@ $(field write "$line") + $(field timeout "$line")")
     [ "$drc" -eq 0 ] || echo "bench: anisoparamd exited $drc after SIGTERM" >&2
 fi
 
+# issue 10: approximation figures and the auto search
+sh "$root/tests/bench/auto.sh" || failed=1
+
 # ---------------------------------------------------------------- summary
 w100k=$(core_get disk_100000 3)
 w1m=$(core_get disk_1000000 3)

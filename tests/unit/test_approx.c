@@ -182,10 +182,10 @@ static void test_matches_brute_force(void)
 static void test_point_triangle_degenerate(void)
 {
     const double tris[][9] = {
-        {0, 0, 0, 1, 0, 0, 0, 1, 0},              /* plain */
-        {0, 0, 0, 1, 0, 0, 2, 1e-9, 0},           /* sliver */
-        {0, 0, 0, 1, 1, 1, 2, 2, 2},              /* collinear */
-        {0, 0, 0, 0, 0, 0, 1, 0.5, 0},            /* repeated corner */
+        {0, 0, 0, 1, 0, 0, 0, 1, 0},                   /* plain */
+        {0, 0, 0, 1, 0, 0, 2, 1e-9, 0},                /* sliver */
+        {0, 0, 0, 1, 1, 1, 2, 2, 2},                   /* collinear */
+        {0, 0, 0, 0, 0, 0, 1, 0.5, 0},                 /* repeated corner */
         {0.3, 0.2, 0.1, 0.3, 0.2, 0.1, 0.3, 0.2, 0.1}, /* a point */
     };
     struct test_rng rng;
@@ -260,8 +260,7 @@ static void test_rigid_and_scale_invariance(void)
         rotate(g.points, g.rows * g.cols, M, sc, pass == 0 ? shift : none);
         struct ap_mesh m2 = test_mesh_view(&t2);
         struct ap_approx_ref *r1 = ref_of(&m2, AP_APPROX_SAMPLES, 4);
-        CHECK(ap_approx_measure(r1, &g, AP_APPROX_FULL, &a1, vd1, &err) == AP_OK, "%s",
-              err.detail);
+        CHECK(ap_approx_measure(r1, &g, AP_APPROX_FULL, &a1, vd1, &err) == AP_OK, "%s", err.detail);
         /* a rotation changes the axis-aligned box: compare absolute lengths */
         double tol = pass == 0 ? 1e-9 : 0.01, k0 = pass == 0 ? 1.0 : ap_approx_ref_scale(r0),
                k1 = pass == 0 ? 1.0 : ap_approx_ref_scale(r1);

@@ -58,8 +58,7 @@ static void test_finds_the_minimum_in_log_beta(void)
         struct ap_error err = {0};
         CHECK(ap_auto_search(&ops, &c, &best, &rms, &tr, &err) == AP_OK, "%s", err.detail);
         int want = 1 + c.scan + c.golden + c.nalt + 1;
-        CHECK(s.calls == want && tr.n == want, "%d calls, %d traced, want %d", s.calls, tr.n,
-              want);
+        CHECK(s.calls == want && tr.n == want, "%d calls, %d traced, want %d", s.calls, tr.n, want);
         /* scan step h = ln(1000)/4 = 1.73; the bracket [-h, h] around the
          * best scanned point, after 3 golden steps, holds the minimum within
          * 0.382^... : the best point is within 0.45 in log β */

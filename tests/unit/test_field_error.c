@@ -23,7 +23,8 @@ static double area(const struct test_mesh *m, int f)
 {
     const double *a = m->xyz + 3 * m->tri[3 * f], *b = m->xyz + 3 * m->tri[3 * f + 1],
                  *c = m->xyz + 3 * m->tri[3 * f + 2];
-    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]},
+           v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
     double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
     return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 }
@@ -97,8 +98,8 @@ static void test_ramp_and_limits(void)
     CHECK(ap_field_from_error(&m, dens, &fp, h, &err) == AP_OK, "%s", err.detail);
     int partial = 0, over = 0;
     for (int f = 0; f < tm.nf; f++) {
-        double len = sqrt(h[3 * f] * h[3 * f] + h[3 * f + 1] * h[3 * f + 1] +
-                          h[3 * f + 2] * h[3 * f + 2]);
+        double len =
+            sqrt(h[3 * f] * h[3 * f] + h[3 * f + 1] * h[3 * f + 1] + h[3 * f + 2] * h[3 * f + 2]);
         partial += len > 0 && len < 1 - 1e-9;
         over += len > 1 + 1e-12;
     }
