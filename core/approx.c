@@ -373,7 +373,7 @@ static int cmp_contribution(const void *a, const void *b)
  * REFINE_MAX of the points) get REFINE_FACTOR times as many points of the
  * same R2 sequence, which continues the stratum's even spread. */
 #define REFINE_SHARE  0.5
-#define REFINE_MAX    0.125
+#define REFINE_MAX 0.03125
 #define REFINE_FACTOR 8
 
 /* Σ over the strata of area·mean d², refined; *max2 grows with new points. */

@@ -7,7 +7,8 @@
  * products that vanish on zero-area triangles. Instead: if the orthogonal
  * projection of p onto the face plane lies inside the triangle (three edge
  * orientation tests against the face normal n = (b-a)x(c-a)), that projection
- * is the answer; otherwise the closest point lies on an edge, and each edge's
+ * is the answer; otherwise the closest point lies on an edge that has the
+ * projection on its outer side (one or two of them), and each edge's
  * closest point is a clamped projection that needs no division by an area.
  * With a bound, a face whose plane is already farther is skipped at once
  * (the plane distance is a lower bound). A face whose |n|^2 is below DEGENERATE * |b-a|^2 |c-a|^2 (a corner under
@@ -79,16 +80,25 @@ double ap_point_triangle_d2_below(const double p[3], const double a[3], const do
     bool planar = nn > DEGENERATE * dot(ab, ab) * dot(ac, ac);
     if (planar && an * an >= bound * nn) /* the plane is no nearer than the bound */
         return INFINITY;
-    if (planar && inside_edge(p, a, b, n) && inside_edge(p, b, c, n) && inside_edge(p, c, a, n)) {
-        double s = an / nn;
-        if (q)
-            for (int k = 0; k < 3; k++)
-                q[k] = p[k] - s * n[k];
-        return s * an;
+    const double *edge[3][2] = {{a, b}, {b, c}, {c, a}};
+    bool outside[3] = {true, true, true};
+    if (planar) {
+        for (int e = 0; e < 3; e++)
+            outside[e] = !inside_edge(p, edge[e][0], edge[e][1], n);
+        if (!outside[0] && !outside[1] && !outside[2]) {
+            double s = an / nn;
+            if (q)
+                for (int k = 0; k < 3; k++)
+                    q[k] = p[k] - s * n[k];
+            return s * an;
+        }
     }
-    double best[3], d2 = point_segment_d2(p, a, b, best);
-    const double *edge[2][2] = {{b, c}, {c, a}};
-    for (int e = 0; e < 2; e++) {
+    /* the nearest point of a convex polygon to an outside point lies on an
+     * edge that has the point on its outer side: only those are tried */
+    double best[3] = {a[0], a[1], a[2]}, d2 = INFINITY;
+    for (int e = 0; e < 3; e++) {
+        if (!outside[e])
+            continue;
         double e2 = point_segment_d2(p, edge[e][0], edge[e][1], tmp);
         if (e2 < d2) {
             d2 = e2;
