@@ -15,15 +15,19 @@
  * rms_back ...  back, from G to M
  * scale         M's bounding-box diagonal; every figure is divided by it
  *
- * Sampling: stratified by area along a space-filling order. The triangles are
- * taken in their BVH order (Morton order of centroids for M, Z-order of the
- * cells for G), so the cumulative area runs through space coherently; sample
- * k lies in the k-th of n equal slices of that cumulative area, at a seeded
- * uniform position inside its slice, and uniformly inside its triangle.
- * Every point has weight |S|/n, so the estimate is unbiased for the area
- * integral and, being stratified, has far lower variance than n independent
- * points. Consecutive samples are close in space: each query starts from the
- * previous answer (ap_bvh_nearest's hint) and prunes most of the tree.
+ * Sampling (see sample_stratified): the triangles are taken in their BVH
+ * order (median splits for M, the grid's recursive halving for G), so the
+ * cumulative area runs through space coherently; each triangle gets a share
+ * of the n points in proportion to its area (systematic rounding, no random
+ * counts) and its exact area as their total weight; inside it, shifted R2
+ * low-discrepancy points. Then adaptive refinement (see refine): the error
+ * concentrates on small spots, so the strata holding the top of the
+ * estimate get more points of the same sequence. Stratified and
+ * low-discrepancy points give a far lower variance than independent points:
+ * docs/approximation.md has the seed spreads behind AP_APPROX_SAMPLES.
+ * Consecutive points are close in space: each query starts from the
+ * previous answer (ap_bvh_nearest's hint; for the back pass, the face of M
+ * under the grid cell) and prunes most of the tree.
  */
 #include "core/approx.h"
 
@@ -373,7 +377,7 @@ static int cmp_contribution(const void *a, const void *b)
  * REFINE_MAX of the points) get REFINE_FACTOR times as many points of the
  * same R2 sequence, which continues the stratum's even spread. */
 #define REFINE_SHARE  0.5
-#define REFINE_MAX 0.03125
+#define REFINE_MAX    0.03125
 #define REFINE_FACTOR 8
 
 /* Σ over the strata of area·mean d², refined; *max2 grows with new points. */

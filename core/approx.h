@@ -24,9 +24,11 @@ struct ap_approx {
     double rms_back, max_back; /* back: G -> M; NaN in AP_APPROX_COARSE */
 };
 
-/* Forward samples on M of the default reference: the RMS is stable to about
- * 0.5% (spread over 10 seeds) on the shared meshes at 32x32 .. 256x256
- * grids, see docs/approximation.md. The coarse set has a quarter of them. */
+/* Points of the default reference (forward on M; the back pass draws as
+ * many on each grid). Over 10 seeds the forward RMS spreads (max - min over
+ * the mean) at most 0.5% at 32x32, 1.7% at 64x64 and 4.5% at 256x256 on the
+ * shared meshes (standard deviation about a third of that), see
+ * docs/approximation.md. The coarse set, a quarter, is for searches. */
 #define AP_APPROX_SAMPLES        40000
 #define AP_APPROX_COARSE_SAMPLES 10000
 #define AP_APPROX_SEED           0x5eed
