@@ -22,6 +22,8 @@
 #include <string.h>
 
 #include "core/ap.h"
+#include "core/approx.h"
+#include "core/field_error.h"
 #include "tests/support/mesh_gen.h"
 #include "tests/support/testlib.h"
 
@@ -294,6 +296,67 @@ static void test_persistent(void)
         failure_loop(&SETUPS[i], true);
 }
 
+/* The approximation figures and the error field (issue 10): the reference,
+ * one full measurement with vertex distances, and the field, each failing
+ * allocation k in turn; AP_ENOMEM, outputs untouched, nothing leaks. */
+static enum ap_status approx_chain(const struct ap_mesh *m, const struct ap_grid *g, double *vd,
+                                   double *dens, double *h, struct ap_approx *a,
+                                   struct ap_error *err)
+{
+    struct ap_approx_ref *r = NULL;
+    enum ap_status st = ap_approx_ref_build(m, 500, 100, 1, &r, err);
+    if (st != AP_OK)
+        return st;
+    st = ap_approx_measure(r, g, AP_APPROX_FULL, a, vd, err);
+    ap_approx_ref_free(r);
+    if (st != AP_OK)
+        return st;
+    ap_face_error_density(m, vd, dens);
+    struct ap_error_field_params fp = {0.8, 0.05};
+    return ap_field_from_error(m, dens, &fp, h, err);
+}
+
+static void test_approx_chain(void)
+{
+    struct test_mesh tm;
+    CHECK(test_mesh_bumpy_patch(64, 5, &tm) == 0, "out of memory");
+    struct ap_mesh m = test_mesh_view(&tm);
+    struct ap_options o;
+    struct ap_result res;
+    struct ap_error err;
+    ap_options_init(&o);
+    o.grid_rows = o.grid_cols = 6;
+    CHECK(ap_parameterize(&m, &o, &res, &err) == AP_OK, "%s", err.detail);
+    double *vd = malloc(sizeof(double) * tm.nv), *dens = malloc(sizeof(double) * tm.nf),
+           *h = malloc(sizeof(double) * 3 * tm.nf);
+    struct ap_approx a;
+    CHECK(approx_chain(&m, &res.grid, vd, dens, h, &a, &err) == AP_OK, "%s", err.detail);
+    int enomem = 0;
+    for (long k = 1; k < 100000; k++) {
+        struct ap_approx b = {-1, -1, -1, -1};
+        arm(k, false);
+        enum ap_status st = approx_chain(&m, &res.grid, vd, dens, h, &b, &err);
+        long leaked = live_now();
+        bool hit = injected;
+        disarm();
+        if (!hit) {
+            CHECK(st == AP_OK, "clean run: %s", ap_status_code(st));
+            break;
+        }
+        /* glibc's qsort recovers from a failed buffer: same answer then */
+        CHECK(st == AP_ENOMEM || (st == AP_OK && b.rms == a.rms && b.rms_back == a.rms_back),
+              "allocation %ld: %s", k, ap_status_code(st));
+        CHECK(leaked == 0, "allocation %ld: %ld blocks leaked", k, leaked);
+        enomem += st == AP_ENOMEM;
+    }
+    CHECK(enomem > 0, "no run returned AP_ENOMEM");
+    free(vd);
+    free(dens);
+    free(h);
+    ap_result_free(&res);
+    test_mesh_free(&tm);
+}
+
 #endif /* AP_TEST_ASAN */
 
 #ifdef AP_TEST_ASAN
@@ -318,6 +381,8 @@ int main(int argc, char **argv)
     static const struct test_case cases[] = {
         {"allocation failure (one at a time): AP_ENOMEM, nothing leaks", test_one_shot},
         {"allocation failure (all from the Nth on): AP_ENOMEM, nothing leaks", test_persistent},
+        {"allocation failure in approximation and error field: AP_ENOMEM, nothing leaks",
+         test_approx_chain},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof *cases));
 }
