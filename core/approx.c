@@ -162,7 +162,7 @@ static enum ap_status check_mesh(const struct ap_mesh *m, struct ap_error *err)
     return AP_OK;
 }
 
-static double bbox_diagonal(const double *xyz, size_t n)
+double ap_bbox_diagonal(const double *xyz, size_t n)
 {
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (size_t i = 0; i < 3 * n; i++) {
@@ -226,7 +226,7 @@ enum ap_status ap_approx_ref_build(const struct ap_mesh *m, int samples, int coa
     for (int sl = 0; sl < m->nf; sl++)
         r->slot_of_face[r->bvh.id[sl]] = sl;
     double area = bvh_area(&r->bvh);
-    r->scale = bbox_diagonal(m->xyz, (size_t)m->nv);
+    r->scale = ap_bbox_diagonal(m->xyz, (size_t)m->nv);
     if (!(area > 0.0) || !(r->scale > 0.0)) {
         st = ap_error_set(err, AP_EZEROAREA, -1, "approximation: the mesh has no area");
         goto fail;

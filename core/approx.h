@@ -14,6 +14,7 @@
 #ifndef AP_APPROX_H
 #define AP_APPROX_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "ap.h"
@@ -51,6 +52,9 @@ enum ap_status ap_approx_ref_build(const struct ap_mesh *m, int samples, int coa
                                    uint64_t seed, struct ap_approx_ref **out, struct ap_error *err);
 
 void ap_approx_ref_free(struct ap_approx_ref *ref); /* NULL-safe */
+
+/* The diagonal of the axis-aligned bounding box of n points (3n doubles). */
+double ap_bbox_diagonal(const double *xyz, size_t n);
 
 /* M's bounding-box diagonal, the unit of every figure. */
 double ap_approx_ref_scale(const struct ap_approx_ref *ref);

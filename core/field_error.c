@@ -23,6 +23,8 @@
  */
 #include "core/field_error.h"
 
+#include "core/approx.h"
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -231,17 +233,6 @@ static void face_gradient_direction(const struct ap_mesh *m, int f, const double
         g[c] = len > 0.0 ? g[c] / len : 0.0;
 }
 
-static double bbox_diagonal(const struct ap_mesh *m)
-{
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (size_t i = 0; i < 3 * (size_t)m->nv; i++) {
-        lo[i % 3] = fmin(lo[i % 3], m->xyz[i]);
-        hi[i % 3] = fmax(hi[i % 3], m->xyz[i]);
-    }
-    return sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-                (hi[2] - lo[2]) * (hi[2] - lo[2]));
-}
-
 enum ap_status ap_field_from_error(const struct ap_mesh *m, const double *density,
                                    const struct ap_error_field_params *p, double *directions,
                                    struct ap_error *err)
@@ -274,7 +265,7 @@ enum ap_status ap_field_from_error(const struct ap_mesh *m, const double *densit
         st = ap_error_set(err, AP_ENOMEM, -1, "out of memory for the error field");
         goto done;
     }
-    double width = p->ramp * bbox_diagonal(m);
+    double width = p->ramp * ap_bbox_diagonal(m->xyz, (size_t)m->nv);
     for (int f = 0; f < m->nf; f++) {
         double *h = directions + 3 * (size_t)f;
         const int *t = m->tri + 3 * (size_t)f;

@@ -8,6 +8,8 @@
  *   bench_auto sweep          per mesh and grid, RMS over a β x Q lattice
  *   bench_auto cost MESH.obj  the measurement's cost against one solve, at
  *                             grids 32, 64 and 256 (medians of 3 runs)
+ *   bench_auto one MESH.obj N `auto` on one mesh at an N x N grid, with the
+ *                             time of each stage of the search
  *
  * The evaluation callback here is one ap_parameterize() per point (clamped
  * scheme, field from core/field_error.c): slow but correct. The plan API
@@ -45,7 +47,7 @@ struct ctx {
     double *density;    /* nf, from the β = 0 grid */
     double *directions; /* 3 nf */
     double field_q, field_ramp;
-    double solve_ms; /* of the β = 0 solve */
+    double solve_ms; /* of the β = 0 ap_parameterize() call */
 };
 
 static enum ap_status solve_measure(struct ctx *c, const double *dirs, double beta, bool coarse,
@@ -111,24 +113,42 @@ struct row {
     int evals;
 };
 
+/* The evaluation context of mesh m at an N x N grid, with its reference. */
+static int ctx_open(struct ctx *c, const struct ap_mesh *m, int grid, struct ap_error *err)
+{
+    *c = (struct ctx){m,
+                      NULL,
+                      grid,
+                      malloc((size_t)m->nf * sizeof(double)),
+                      malloc(3 * (size_t)m->nf * sizeof(double)),
+                      -1.0,
+                      -1.0,
+                      0.0};
+    if (!c->density || !c->directions)
+        return -1;
+    return ap_approx_ref_build(m, AP_APPROX_SAMPLES, AP_APPROX_COARSE_SAMPLES, AP_APPROX_SEED,
+                               &c->ref, err) == AP_OK
+               ? 0
+               : -1;
+}
+
+static void ctx_close(struct ctx *c)
+{
+    ap_approx_ref_free(c->ref);
+    free(c->density);
+    free(c->directions);
+}
+
 static int run_auto(const char *name, const struct ap_mesh *m, int grid,
                     const struct ap_auto_config *cfg, struct row *r)
 {
-    struct ctx c = {m,
-                    NULL,
-                    grid,
-                    malloc((size_t)m->nf * sizeof(double)),
-                    malloc(3 * (size_t)m->nf * sizeof(double)),
-                    -1.0,
-                    -1.0,
-                    0.0};
+    struct ctx c;
     struct ap_error err = {0};
     struct ap_auto_trace trace;
     struct ap_auto_point best;
     double best_rms, t0 = now_ms();
     int rc = -1;
-    if (ap_approx_ref_build(m, AP_APPROX_SAMPLES, AP_APPROX_COARSE_SAMPLES, AP_APPROX_SEED, &c.ref,
-                            &err) != AP_OK)
+    if (ctx_open(&c, m, grid, &err) != 0)
         goto done;
     struct ap_auto_ops ops = {&c, evaluate};
     if (ap_auto_search(&ops, cfg, &best, &best_rms, &trace, &err) != AP_OK)
@@ -147,29 +167,23 @@ static int run_auto(const char *name, const struct ap_mesh *m, int grid,
 done:
     if (rc)
         fprintf(stderr, "%s %d: %s\n", name, grid, err.detail);
-    ap_approx_ref_free(c.ref);
-    free(c.density);
-    free(c.directions);
+    ctx_close(&c);
     return rc;
 }
 
 /* β x Q lattice: what the best achievable is, to judge the search. */
 static void run_sweep(const char *name, const struct ap_mesh *m, int grid)
 {
-    struct ctx c = {m,
-                    NULL,
-                    grid,
-                    malloc((size_t)m->nf * sizeof(double)),
-                    malloc(3 * (size_t)m->nf * sizeof(double)),
-                    -1.0,
-                    -1.0,
-                    0.0};
+    struct ctx c;
     struct ap_error err = {0};
     double iso, rms;
     const double qs[] = {0.5, 0.7, 0.8, 0.9, 0.95};
     const double ramps[] = {0.0, 0.05};
-    ap_approx_ref_build(m, AP_APPROX_SAMPLES, AP_APPROX_COARSE_SAMPLES, AP_APPROX_SEED, &c.ref,
-                        &err);
+    if (ctx_open(&c, m, grid, &err) != 0) {
+        fprintf(stderr, "%s %d: %s\n", name, grid, err.detail);
+        ctx_close(&c);
+        return;
+    }
     struct ap_auto_point p0 = {0, 0, 0};
     evaluate(&c, &p0, true, &iso, &err);
     printf("%s grid %d iso %.4g\n", name, grid, iso);
@@ -183,15 +197,35 @@ static void run_sweep(const char *name, const struct ap_mesh *m, int grid)
             }
             printf("\n");
         }
-    ap_approx_ref_free(c.ref);
-    free(c.density);
-    free(c.directions);
+    ctx_close(&c);
 }
 
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
+}
+
+/* `auto` on one OBJ: the row, and the evaluations with their cost. */
+static int run_one(const char *path, int grid)
+{
+    struct test_mesh tm;
+    struct row r;
+    struct ap_auto_config cfg;
+    if (test_mesh_load_obj(path, &tm) != 0 || grid < 2) {
+        fprintf(stderr, "bench_auto: cannot load %s (or grid %d)\n", path, grid);
+        return 1;
+    }
+    ap_auto_config_init(&cfg);
+    struct ap_mesh m = test_mesh_view(&tm);
+    int rc = run_auto(path, &m, grid, &cfg, &r);
+    if (rc == 0)
+        printf("%s, %d vertices, grid %d: iso %.4g, auto %.4g, ratio %.3f (β %.3g, Q %.2f); %d "
+               "evaluations in %.0f ms = %.1f β=0 calls (%.0f ms each, ap_parameterize)\n",
+               path, m.nv, grid, r.iso, r.best, r.ratio, r.beta, r.q, r.evals, r.ms,
+               r.ms / r.solve_ms, r.solve_ms);
+    test_mesh_free(&tm);
+    return rc;
 }
 
 static double median3(double a, double b, double c)
@@ -259,6 +293,8 @@ int main(int argc, char **argv)
 {
     if (argc > 2 && strcmp(argv[1], "cost") == 0)
         return run_cost(argv[2]);
+    if (argc > 3 && strcmp(argv[1], "one") == 0)
+        return run_one(argv[2], atoi(argv[3]));
     bool sweep = argc > 1 && strcmp(argv[1], "sweep") == 0;
     struct test_mesh_set set;
     int nshared = test_mesh_set_load(test_meshes_dir(), &set);
@@ -316,7 +352,7 @@ int main(int argc, char **argv)
         }
     if (!sweep) {
         printf("| mesh | grid | iso RMS | auto RMS | ratio | β | Q | evals | auto ms | "
-               "β=0 solve ms |\n|---|---|---|---|---|---|---|---|---|---|\n");
+               "β=0 call ms |\n|---|---|---|---|---|---|---|---|---|---|\n");
         double ratios[64];
         for (int r = 0; r < nr; r++) {
             printf("| %s | %d | %.4g | %.4g | %.3f | %.3g | %.2f | %d | %.0f | %.1f |\n",
