@@ -125,7 +125,7 @@ static void sample_stratified(const struct ap_bvh *b, double total, int n, uint6
     double cum = 0.0, pending = 0.0;
     int k = 0;
     sm->ns = 0;
-    for (int s = 0; s < b->ntri && k < n; s++) {
+    for (int s = 0; s < b->ntri; s++) {
         double area = tri_area(b->corners + 9 * (size_t)s);
         cum += area;
         pending += area;
@@ -144,6 +144,7 @@ static void sample_stratified(const struct ap_bvh *b, double total, int n, uint6
             stratum_point(b, t, i, sm->p + 3 * (size_t)k);
         pending = 0.0;
     }
+    sm->st[sm->ns - 1].area += pending; /* triangles after the n-th point */
 }
 
 static enum ap_status check_mesh(const struct ap_mesh *m, struct ap_error *err)
