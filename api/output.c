@@ -22,7 +22,9 @@
 static void render_document(const struct api_request *r, const struct api_solution *s,
                             struct api_buf *out)
 {
-    api_result_json(&s->res, api_request_value(r, API_P_PER_VERTEX)->flag, out);
+    struct api_document d = {&s->res, s->has_approx ? &s->approx : NULL, s->approx_ms,
+                             api_request_value(r, API_P_PER_VERTEX)->flag};
+    api_result_json(&d, out);
 }
 
 static void render_mesh_obj(const struct api_request *r, const struct api_solution *s,

@@ -88,6 +88,22 @@ bool api_request_from_body(struct api_request *r, enum api_body_kind kind, char 
     return ok;
 }
 
+/* The approximation figures of the grid [issue 10]: the reference (samples
+ * and BVH of the input mesh) and one full measurement. */
+static enum ap_status measure_grid(struct api_solution *s, struct ap_error *core)
+{
+    struct ap_approx_ref *ref = NULL;
+    double t0 = now_seconds();
+    enum ap_status st = ap_approx_ref_build(&s->mesh, AP_APPROX_SAMPLES, AP_APPROX_COARSE_SAMPLES,
+                                            AP_APPROX_SEED, &ref, core);
+    if (st == AP_OK)
+        st = ap_approx_measure(ref, &s->res.grid, AP_APPROX_FULL, &s->approx, NULL, core);
+    ap_approx_ref_free(ref);
+    s->has_approx = st == AP_OK;
+    s->approx_ms = 1e3 * (now_seconds() - t0);
+    return st;
+}
+
 bool api_solve(struct api_request *r, const struct api_limits *lim, struct api_solution *s,
                struct api_error *err)
 {
@@ -100,8 +116,12 @@ bool api_solve(struct api_request *r, const struct api_limits *lim, struct api_s
     s->ran = true;
     enum ap_status st = ap_parameterize(&s->mesh, &r->opts, &s->res, &core);
     s->solve_seconds = now_seconds() - t0;
-    if (st != AP_OK)
+    if (st == AP_OK && s->res.grid.rows > 0)
+        st = measure_grid(s, &core);
+    if (st != AP_OK) {
+        api_solution_free(s);
         return api_fail_core(err, &core);
+    }
     return true;
 }
 

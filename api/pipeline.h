@@ -14,6 +14,7 @@
 #include "api/error.h"
 #include "api/part.h"
 #include "api/request.h"
+#include "core/approx.h"
 
 /* What a request body is, from its Content-Type. */
 enum api_body_kind {
@@ -28,6 +29,9 @@ enum api_body_kind {
 struct api_solution {
     struct ap_mesh mesh; /* a view of the request's mesh */
     struct ap_result res;
+    bool has_approx;         /* with a grid: how well it approximates the mesh */
+    struct ap_approx approx; /* core/approx.h, relative to the bbox diagonal */
+    double approx_ms;
     double solve_seconds; /* wall time of the core */
     bool ran;             /* the core was called */
 };

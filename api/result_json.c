@@ -163,7 +163,22 @@ static void validity_and_distortion(struct api_buf *out, const struct ap_result 
     num(out, ",\"along_field\":", di->along_field); /* NaN without a field -> null */
 }
 
-static void solver_grid_timing(struct api_buf *out, const struct ap_result *res, size_t ns)
+/* The grid's approximation of the surface (api_solve): relative to the
+ * bounding-box diagonal of the input mesh; null without a grid. */
+static void approximation(struct api_buf *out, const struct ap_approx *a)
+{
+    if (!a) {
+        key(out, ",\"approximation\":null");
+        return;
+    }
+    num(out, ",\"approximation\":{\"rms\":", a->rms);
+    num(out, ",\"max\":", a->max);
+    num(out, ",\"rms_back\":", a->rms_back);
+    num(out, ",\"max_back\":", a->max_back);
+    key(out, ",\"relative_to\":\"bbox_diagonal\"}");
+}
+
+static void solver_grid(struct api_buf *out, const struct ap_result *res, size_t ns)
 {
     key(out, "},\"solver\":{\"name\":");
     api_buf_json_string(out, res->solver_name ? res->solver_name : "");
@@ -183,23 +198,30 @@ static void solver_grid_timing(struct api_buf *out, const struct ap_result *res,
     } else {
         key(out, "},\"grid\":null");
     }
+}
 
-    const struct ap_timing *t = &res->ms;
+static void timing(struct api_buf *out, const struct api_document *d)
+{
+    const struct ap_timing *t = &d->res->ms;
     num(out, ",\"timing_ms\":{\"validate\":", t->validate);
     num(out, ",\"weights\":", t->weights);
     num(out, ",\"solve\":", t->solve);
     num(out, ",\"remesh\":", t->remesh);
-    num(out, ",\"total\":", t->total);
+    num(out, ",\"approximation\":", d->approx ? d->approx_ms : 0.0);
+    num(out, ",\"total\":", t->total + (d->approx ? d->approx_ms : 0.0));
 }
 
-void api_result_json(const struct ap_result *res, bool per_vertex, struct api_buf *out)
+void api_result_json(const struct api_document *d, struct api_buf *out)
 {
+    const struct ap_result *res = d->res;
     size_t nv = res->nv > 0 ? (size_t)res->nv : 0;
     size_t ns = res->grid.rows > 0 ? (size_t)res->grid.rows * (size_t)res->grid.cols : 0;
-    api_buf_reserve(out, nv * (per_vertex ? 82 : 42) + ns * 120 + 4096);
+    api_buf_reserve(out, nv * (d->per_vertex ? 82 : 42) + ns * 120 + 4096);
     header(out, res, nv);
-    betas(out, res, nv, per_vertex);
+    betas(out, res, nv, d->per_vertex);
     validity_and_distortion(out, res);
-    solver_grid_timing(out, res, ns);
+    solver_grid(out, res, ns);
+    approximation(out, d->approx);
+    timing(out, d);
     api_buf_puts(out, "}}\n");
 }

@@ -8,8 +8,18 @@
 #include <stdbool.h>
 
 #include "api/buf.h"
+#include "core/approx.h"
 #include "core/ap.h"
 
-void api_result_json(const struct ap_result *res, bool per_vertex, struct api_buf *out);
+/* What the document is written from: the core's result and what the api
+ * layer measured around it. Borrowed pointers. */
+struct api_document {
+    const struct ap_result *res;
+    const struct ap_approx *approx; /* the grid's figures; NULL without a grid */
+    double approx_ms;               /* time to measure them */
+    bool per_vertex;                /* add the per-vertex β arrays */
+};
+
+void api_result_json(const struct api_document *d, struct api_buf *out);
 
 #endif

@@ -105,15 +105,18 @@ static void test_document(void)
         return;
     struct api_buf b;
     api_buf_init(&b);
-    api_result_json(&res, true, &b);
+    struct ap_approx ax = {1e-3, 2e-3, 3e-3, 4e-3};
+    struct api_document d = {&res, &ax, 1.5, true};
+    api_result_json(&d, &b);
     cJSON *j = cJSON_Parse(b.data);
     CHECK(j != NULL, "document is not JSON");
     if (!j)
         goto cleanup;
-    static const char *const top[] = {
-        "scheme",   "beta",     "clamp_factor", "mesh",   "corners", "uv",       "beta_max",
-        "beta_eff", "validity", "distortion",   "solver", "grid",    "timing_ms"};
-    check_order(j, top, 13, "document");
+    static const char *const top[] = {"scheme",        "beta",       "clamp_factor", "mesh",
+                                      "corners",       "uv",         "beta_max",     "beta_eff",
+                                      "validity",      "distortion", "solver",       "grid",
+                                      "approximation", "timing_ms"};
+    check_order(j, top, 14, "document");
     CHECK(cJSON_IsString(get(j, "scheme")) && strcmp(get(j, "scheme")->valuestring, "clamped") == 0,
           "scheme");
     CHECK(same(get(j, "beta"), 4) && same(get(j, "clamp_factor"), 0.9), "beta, clamp_factor");
@@ -192,13 +195,20 @@ static void test_document(void)
     i = 0;
     for (const cJSON *e = get(g, "faces") ? get(g, "faces")->child : NULL; e; e = e->next, i++)
         CHECK(same(e, res.grid.face[i]), "grid face %d", i);
-    static const char *const tk[] = {"validate", "weights", "solve", "remesh", "total"};
-    check_order(get(j, "timing_ms"), tk, 5, "timing_ms");
+    static const char *const tk[] = {"validate", "weights",       "solve",
+                                     "remesh",   "approximation", "total"};
+    check_order(get(j, "timing_ms"), tk, 6, "timing_ms");
+    static const char *const ak[] = {"rms", "max", "rms_back", "max_back", "relative_to"};
+    check_order(get(j, "approximation"), ak, 5, "approximation");
+    CHECK(get(get(j, "approximation"), "max_back")->valuedouble == 4e-3 &&
+              !strcmp(get(get(j, "approximation"), "relative_to")->valuestring, "bbox_diagonal"),
+          "approximation figures as given");
     cJSON_Delete(j);
 
     /* Without per_vertex, no per-vertex arrays. */
     b.len = 0;
-    api_result_json(&res, false, &b);
+    d.per_vertex = false;
+    api_result_json(&d, &b);
     j = cJSON_Parse(b.data);
     CHECK(j && !get(get(j, "beta_max"), "per_vertex") && !get(get(j, "beta_eff"), "per_vertex"),
           "per_vertex arrays only on request");
@@ -225,11 +235,13 @@ static void test_no_grid_no_field(void)
         return;
     struct api_buf b;
     api_buf_init(&b);
-    api_result_json(&res, false, &b);
+    struct api_document d = {&res, NULL, 0, false};
+    api_result_json(&d, &b);
     cJSON *j = cJSON_Parse(b.data);
     CHECK(j != NULL, "not JSON");
     if (j) {
         CHECK(cJSON_IsNull(get(j, "grid")), "\"grid\": null without a grid");
+        CHECK(cJSON_IsNull(get(j, "approximation")), "\"approximation\": null without a grid");
         CHECK(strcmp(get(j, "scheme")->valuestring, "floater") == 0, "scheme name");
         const cJSON *af = get(get(j, "distortion"), "along_field");
         CHECK(isnan(res.distortion.along_field) ? cJSON_IsNull(af) : cJSON_IsNumber(af),
