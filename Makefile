@@ -18,8 +18,11 @@ CPPFLAGS += -I. -I/usr/include/suitesparse
 
 CORE_LIBS   = -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm
 API_LIBS    = -lcjson
+# cairo draws the pictures (api/picture*.c); only the tests and benchmarks
+# call them until the CLI and the daemon do (then: into API_LIBS).
+PICTURE_LIBS = -lcairo
 SERVER_LIBS = -lmicrohttpd -lpthread
-TEST_LIBS   = -lcurl -lpthread
+TEST_LIBS   = -lcurl -lpthread -lexpat
 
 CORE_SRC   = $(wildcard core/*.c)
 API_SRC    = $(wildcard api/*.c)
@@ -66,7 +69,7 @@ $(BUILD)/anisoparamd: $(SERVER_OBJ) $(API_LIB) $(CORE_LIB)
 
 $(BUILD)/tests/%: $(BUILD)/obj/tests/unit/%.o $(SUPPORT_OBJ) $(API_LIB) $(CORE_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(CORE_LIBS) $(TEST_LIBS)
+	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(PICTURE_LIBS) $(CORE_LIBS) $(TEST_LIBS)
 
 $(BUILD)/tests/http_%: $(BUILD)/obj/tests/http/%.o $(SUPPORT_OBJ) $(API_LIB) $(CORE_LIB)
 	@mkdir -p $(dir $@)
@@ -74,7 +77,7 @@ $(BUILD)/tests/http_%: $(BUILD)/obj/tests/http/%.o $(SUPPORT_OBJ) $(API_LIB) $(C
 
 $(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(SUPPORT_OBJ) $(API_LIB) $(CORE_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(CORE_LIBS) $(TEST_LIBS)
+	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(PICTURE_LIBS) $(CORE_LIBS) $(TEST_LIBS)
 
 # Builds, then runs the daemon in the foreground (flags via ARGS="--port 9000 ...").
 run: all

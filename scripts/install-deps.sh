@@ -6,8 +6,8 @@
 #   scripts/install-deps.sh --bench    also the load generator for `make bench`
 set -eu
 
-BUILD_PKGS="build-essential pkg-config libsuitesparse-dev libopenblas-dev libmicrohttpd-dev libcjson-dev"
-TEST_PKGS="libcurl4-openssl-dev curl nginx-light"
+BUILD_PKGS="build-essential pkg-config libsuitesparse-dev libopenblas-dev libmicrohttpd-dev libcjson-dev libcairo2-dev"
+TEST_PKGS="libcurl4-openssl-dev curl nginx-light libexpat1-dev"
 BENCH_PKGS="wrk"
 
 case "${1:-}" in
