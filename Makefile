@@ -22,7 +22,7 @@ API_LIBS    = -lcjson
 # call them until the CLI and the daemon do (then: into API_LIBS).
 PICTURE_LIBS = -lcairo
 SERVER_LIBS = -lmicrohttpd -lpthread
-TEST_LIBS   = -lcurl -lpthread -lexpat
+TEST_LIBS   = -lcurl -lpthread -lexpat -lfontconfig
 
 CORE_SRC   = $(wildcard core/*.c)
 API_SRC    = $(wildcard api/*.c)

@@ -20,7 +20,10 @@
  * then hide the small faces behind them there, and no white hairline shows
  * where a polygon meets raster faces. (Where small faces lie in front of a
  * polygon, the polygon still wins: meshes mix the two sizes little.)
- * A checker square is 1/API_PICTURE_CHECKER of UV.
+ * A checker square is 1/API_PICTURE_CHECKER of UV; a polygon whose UV
+ * triangle lies in one square is drawn plain in that square's colour (most
+ * faces of a fine mesh: the same picture, and a third of the cost of a
+ * textured fill), the others carry the texture.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -172,6 +175,18 @@ static bool split(const struct surface *S, struct pic_scene *s, struct face_key 
     return s->raster != NULL;
 }
 
+/* The parity (0 light, 1 dark) of the checker square holding the whole UV
+ * triangle, or -1 when it crosses a square's side. */
+static long one_square(const double u[3], const double v[3])
+{
+    long i = (long)floor(u[0] * API_PICTURE_CHECKER), j = (long)floor(v[0] * API_PICTURE_CHECKER);
+    for (int k = 1; k < 3; k++)
+        if ((long)floor(u[k] * API_PICTURE_CHECKER) != i ||
+            (long)floor(v[k] * API_PICTURE_CHECKER) != j)
+            return -1;
+    return (i + j) & 1;
+}
+
 static void polygons(const struct surface *S, struct pic_scene *s, const struct face_key *keys,
                      int n)
 {
@@ -193,7 +208,11 @@ static void polygons(const struct surface *S, struct pic_scene *s, const struct 
             u[c] = S->in->uv[2 * (size_t)t[c]];
             v[c] = S->in->uv[2 * (size_t)t[c] + 1];
         }
-        pic_scene_texface(s, x, y, u, v, (int)lround(shade * (PIC_SHADE_LEVELS - 1)));
+        long sq = one_square(u, v);
+        if (sq >= 0) /* all in one square: a plain face draws the same, 3x faster */
+            pic_scene_face(s, x, y, pic_checker_rgb(sq & 1, shade));
+        else
+            pic_scene_texface(s, x, y, u, v, (int)lround(shade * (PIC_SHADE_LEVELS - 1)));
         screen +=
             fabs((x[1] - x[0]) * (double)(y[2] - y[0]) - (x[2] - x[0]) * (double)(y[1] - y[0]));
         uv_area += fabs((u[1] - u[0]) * (v[2] - v[0]) - (u[2] - u[0]) * (v[1] - v[0]));

@@ -5,7 +5,8 @@
  * grid picture draws its lattice on the same layout).
  *
  * Layout (N = size, the picture's width): font f = N/42 (9..28 px), margin
- * m = 1.6 f (the corners' labels sit in it), a panel 8.5 f wide at the right when N >= 256; the UV
+ * m = 1.6 f (the corners' labels sit in it), a panel 8.5 f wide at the right when N >= 256
+ * (under that, a thumbnail: no panel, no labels, m = 0.6 f); the UV
  * window is [0,1]^2 grown to the UVs' bounding box, but not beyond
  * [-0.5, 1.5]^2, scaled to fill N - 2m - panel pixels.
  *
@@ -50,8 +51,8 @@ static void plan(const struct api_picture_input *in, int size, struct layout *L)
     u0 = fmax(u0, -0.5), v0 = fmax(v0, -0.5), u1 = fmin(u1, 1.5), v1 = fmin(v1, 1.5);
     L->size = size;
     L->font = fmin(28, fmax(9, size / 42.0));
-    L->margin = fmax(6, round(1.6 * L->font)); /* room for the corner labels */
-    L->has_panel = size >= 256;
+    L->has_panel = size >= 256; /* and the corners' labels: a thumbnail has neither */
+    L->margin = L->has_panel ? round(1.6 * L->font) : round(0.6 * L->font);
     double panel_w = L->has_panel ? round(8.5 * L->font) : 0;
     double span = size - 2 * L->margin - panel_w;
     L->scale = span / fmax(u1 - u0, v1 - v0);
@@ -205,7 +206,7 @@ static void draw_corners(struct pic_scene *s, const struct layout *L,
             u = in->uv[2 * (size_t)id], v = in->uv[2 * (size_t)id + 1];
         double x = L->x0 + L->scale * u, y = L->y0 - L->scale * v;
         pic_scene_dot(s, x, y, L->font / 3, true, PIC_WHITE, PIC_INK, 1.5);
-        if (id < 0)
+        if (id < 0 || !L->has_panel)
             continue;
         char label[24];
         snprintf(label, sizeof label, "v%d", id);

@@ -26,6 +26,7 @@
  */
 #include <cairo/cairo.h>
 #include <expat.h>
+#include <fontconfig/fontconfig.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -799,5 +800,10 @@ int main(int argc, char **argv)
         {"bad input: errors with a code and a detail, never a crash", test_bad_input},
         {"names, views and media types", test_names},
     };
-    return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
+    int rc = test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
+    /* cairo's and fontconfig's process-wide font caches, so that the
+     * sanitizer's leak check sees only what the pictures allocate */
+    cairo_debug_reset_static_data();
+    FcFini();
+    return rc;
 }
