@@ -27,11 +27,15 @@
  *
  * What the SVG contains (tests count these): a <g id="faces"> whose children
  * are exactly report.faces_vector <path> elements, one per face drawn as a
- * polygon, in drawing order; a <g id="raster"> with one <image> when
- * report.faces_raster > 0 (absent otherwise); <g id="colorbar"> with <text>
- * elements holding the range (lo at the bottom, hi at the top, printed
- * "%.4g"); and the groups "edges", "boundary", "corners", "flipped",
- * "degenerate", "grid", "field", "legend" when they have something to draw.
+ * polygon, in drawing order (uv, grid: every non-ear face whose screen
+ * bounding box is at least API_PICTURE_SUBPIXEL px wide or tall, unflipped
+ * first; texture, field: every such face, back to front); a <g id="raster">
+ * with one <image> (an embedded PNG) when report.faces_raster > 0, absent
+ * otherwise; <g id="colorbar"> with exactly three <text> elements, the range
+ * printed "%.4g" (hi at the top, the middle value, lo at the bottom); the
+ * groups "edges", "grid", "boundary", "corners", "flipped", "degenerate",
+ * "field", "legend" when they have something to draw; <defs> with the
+ * checker patterns and the colour ramp. Text is text (<text>), not outlines.
  */
 #ifndef API_PICTURE_H
 #define API_PICTURE_H
@@ -102,11 +106,11 @@ struct api_picture_report {
     int width, height;
     int faces_vector;             /* faces drawn as polygons (<path> in <g id="faces">) */
     int faces_raster;             /* faces drawn into the raster layer */
-    int flipped, degenerate;      /* UV faces, the rule of core/validity.c */
+    int flipped, degenerate;      /* uv, grid: UV faces by core/validity.c's rule */
     int segments;                 /* field: segments drawn */
     int grid_step;                /* grid: every grid_step-th lattice line is drawn */
     enum api_picture_color color; /* the quantity used (AUTO resolved) */
-    double color_lo, color_hi;    /* the colour bar's range; NaN without a bar */
+    double color_lo, color_hi;    /* the colour map's range (the bar's, when drawn); NaN if none */
     /* uv, grid: pixel = (uv_x0 + uv_scale * u, uv_y0 - uv_scale * v) */
     double uv_x0, uv_y0, uv_scale;
     /* texture, field: pixel = (x0 + scale * right.p, y0 - scale * up.p) */
