@@ -91,22 +91,10 @@ struct box {
     double x0, x1, y0, y1;
 };
 
-static float min3(const float v[3])
-{
-    float m = v[0] < v[1] ? v[0] : v[1];
-    return m < v[2] ? m : v[2];
-}
-
-static float max3(const float v[3])
-{
-    float m = v[0] > v[1] ? v[0] : v[1];
-    return m > v[2] ? m : v[2];
-}
-
 static bool pixel_box(const struct pic_coverage *c, const float x[3], const float y[3],
                       struct box *b)
 {
-    double x0 = min3(x), x1 = max3(x), y0 = min3(y), y1 = max3(y);
+    double x0 = pic_min3(x), x1 = pic_max3(x), y0 = pic_min3(y), y1 = pic_max3(y);
     if (!(x1 >= 0 && y1 >= 0 && x0 < c->w && y0 < c->h))
         return false;
     b->i0 = x0 < 0 ? 0 : (int)x0;

@@ -30,10 +30,8 @@ static double face_field(const struct api_picture_input *in, int f, double hat[3
     const int *t = m->tri + 3 * (size_t)f;
     const double *p = m->xyz + 3 * (size_t)t[0], *q = m->xyz + 3 * (size_t)t[1],
                  *r = m->xyz + 3 * (size_t)t[2], *h = in->directions + 3 * (size_t)f;
-    double e1[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
-    double e2[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
-    double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                   e1[0] * e2[1] - e1[1] * e2[0]};
+    double n[3];
+    pic_face_cross(m, f, n);
     double nn = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
     double k = nn > 0 ? (h[0] * n[0] + h[1] * n[1] + h[2] * n[2]) / nn : 0;
     for (int i = 0; i < 3; i++) {

@@ -152,6 +152,23 @@ uint32_t *pic_coverage_resolve(const struct pic_coverage *c);
 
 /* --------------------------------------------------------- mesh helpers */
 
+/* Min and max of a face's three screen coordinates (ternaries: fmin and
+ * fmax are calls, and these run for every face). */
+static inline float pic_min3(const float v[3])
+{
+    float m = v[0] < v[1] ? v[0] : v[1];
+    return m < v[2] ? m : v[2];
+}
+
+static inline float pic_max3(const float v[3])
+{
+    float m = v[0] > v[1] ? v[0] : v[1];
+    return m > v[2] ? m : v[2];
+}
+
+/* n = (p1 - p0) x (p2 - p0) for face f: twice its area along its normal. */
+void pic_face_cross(const struct ap_mesh *m, int f, double n[3]);
+
 enum pic_face_class { PIC_FACE_OK = 0, PIC_FACE_FLIPPED, PIC_FACE_DEGENERATE, PIC_FACE_EAR };
 
 /* cls[f] for every face, by core/validity.c's rule (tau = 1e-10/F); counts. */

@@ -33,14 +33,10 @@ static double uv_area(const double *uv, const int *t)
     return 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
 }
 
-static double area3(const double *xyz, const int *t)
+static double area3(const struct ap_mesh *m, int f)
 {
-    const double *p = xyz + 3 * (size_t)t[0], *q = xyz + 3 * (size_t)t[1],
-                 *r = xyz + 3 * (size_t)t[2];
-    double e1[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
-    double e2[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
-    double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                   e1[0] * e2[1] - e1[1] * e2[0]};
+    double n[3];
+    pic_face_cross(m, f, n);
     return 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
 }
 
@@ -117,13 +113,13 @@ static void metric_values(const struct api_picture_input *in, bool stretch, doub
         double A = uv_area(in->uv, t);
         if (fabs(A) > tau) {
             sum_uv += fabs(A);
-            sum_3d += area3(m->xyz, t);
+            sum_3d += area3(m, f);
         }
     }
     double sigma = sqrt(sum_uv / sum_3d);
     for (int f = 0; f < m->nf; f++) {
         const int *t = m->tri + 3 * (size_t)f;
-        double A = uv_area(in->uv, t), A3 = area3(m->xyz, t);
+        double A = uv_area(in->uv, t), A3 = area3(m, f);
         val[f] = NAN;
         if (!(fabs(A) > tau) || !(sum_uv > 0 && sum_3d > 0))
             continue;

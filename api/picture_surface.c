@@ -80,14 +80,8 @@ static void face_corners(const struct surface *S, int f, float x[3], float y[3],
 
 static double face_shade(const struct surface *S, int f)
 {
-    const struct ap_mesh *m = S->in->mesh;
-    const int *t = m->tri + 3 * (size_t)f;
-    const double *p = m->xyz + 3 * (size_t)t[0], *q = m->xyz + 3 * (size_t)t[1],
-                 *r = m->xyz + 3 * (size_t)t[2];
-    double e1[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
-    double e2[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
-    double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
-                   e1[0] * e2[1] - e1[1] * e2[0]};
+    double n[3];
+    pic_face_cross(S->in->mesh, f, n);
     double len = sqrt(dot(n, n));
     double c = len > 0 ? fabs(dot(n, S->light)) / len : 0;
     double shade = 0.3 + 0.7 * c;

@@ -80,29 +80,15 @@ static void face_px(const struct layout *L, const struct api_picture_input *in, 
         to_px(L, in->uv, t[k], &x[k], &y[k]);
 }
 
-/* min and max of three (ternaries: fmin and fmax are calls, and this runs
- * for every face) */
-static float min3(const float v[3])
-{
-    float m = v[0] < v[1] ? v[0] : v[1];
-    return m < v[2] ? m : v[2];
-}
-
-static float max3(const float v[3])
-{
-    float m = v[0] > v[1] ? v[0] : v[1];
-    return m > v[2] ? m : v[2];
-}
-
 static double bbox_size(const float x[3], const float y[3])
 {
-    float w = max3(x) - min3(x), h = max3(y) - min3(y);
+    float w = pic_max3(x) - pic_min3(x), h = pic_max3(y) - pic_min3(y);
     return w > h ? w : h;
 }
 
 static bool outside(const struct layout *L, const float x[3], const float y[3])
 {
-    return max3(x) < 0 || min3(x) > L->width || max3(y) < 0 || min3(y) > L->height;
+    return pic_max3(x) < 0 || pic_min3(x) > L->width || pic_max3(y) < 0 || pic_min3(y) > L->height;
 }
 
 static struct pic_rgb face_rgb(unsigned char cls, double value, const struct pic_scale *scale)

@@ -64,12 +64,8 @@ static bool area_vectors(const struct ap_mesh *m, struct areas *A)
     if (!A->a)
         return false;
     for (int f = 0; f < m->nf; f++) {
-        const int *t = m->tri + 3 * (size_t)f;
-        const double *p = m->xyz + 3 * (size_t)t[0], *q = m->xyz + 3 * (size_t)t[1],
-                     *r = m->xyz + 3 * (size_t)t[2];
-        double e1[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
-        double e2[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]}, n[3];
-        cross(e1, e2, n);
+        double n[3];
+        pic_face_cross(m, f, n);
         double len = 0.5 * sqrt(dot(n, n));
         for (int k = 0; k < 3; k++) {
             double v = 0.5 * n[k];

@@ -51,18 +51,6 @@ static void put(struct pic_zbuffer *z, int i, int j, float d, int face)
     }
 }
 
-static float min3(const float v[3])
-{
-    float m = v[0] < v[1] ? v[0] : v[1];
-    return m < v[2] ? m : v[2];
-}
-
-static float max3(const float v[3])
-{
-    float m = v[0] > v[1] ? v[0] : v[1];
-    return m > v[2] ? m : v[2];
-}
-
 /* The first pixel index whose centre (i + 0.5) is >= t, and the last <= t. */
 static int first_centre(double t)
 {
@@ -78,8 +66,8 @@ void pic_zbuffer_face(struct pic_zbuffer *z, const float x[3], const float y[3],
                       int face)
 {
     double area = (x[1] - x[0]) * (double)(y[2] - y[0]) - (x[2] - x[0]) * (double)(y[1] - y[0]);
-    int i0 = first_centre(min3(x)), i1 = last_centre(max3(x));
-    int j0 = first_centre(min3(y)), j1 = last_centre(max3(y));
+    int i0 = first_centre(pic_min3(x)), i1 = last_centre(pic_max3(x));
+    int j0 = first_centre(pic_min3(y)), j1 = last_centre(pic_max3(y));
     i0 = i0 < 0 ? 0 : i0;
     j0 = j0 < 0 ? 0 : j0;
     i1 = i1 >= z->w ? z->w - 1 : i1;

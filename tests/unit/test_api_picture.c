@@ -97,6 +97,36 @@ static bool render(const struct api_picture_input *in, enum api_picture_kind k,
     return ok;
 }
 
+/* A mesh mapped by its own x and y (the identity map, for a flat mesh):
+ * make f->tm, then call flat_map(). f must not move (in points into it). */
+struct flat {
+    struct test_mesh tm;
+    struct ap_mesh m;
+    double *uv;
+    struct api_picture_input in;
+};
+
+static bool flat_map(struct flat *f)
+{
+    f->uv = malloc(2 * (size_t)f->tm.nv * sizeof *f->uv);
+    for (int i = 0; f->uv && i < f->tm.nv; i++) {
+        f->uv[2 * i] = f->tm.xyz[3 * i];
+        f->uv[2 * i + 1] = f->tm.xyz[3 * i + 1];
+    }
+    f->m = test_mesh_view(&f->tm);
+    memset(&f->in, 0, sizeof f->in);
+    f->in.mesh = &f->m;
+    f->in.uv = f->uv;
+    CHECK(f->uv != NULL, "out of memory");
+    return f->uv != NULL;
+}
+
+static void flat_free(struct flat *f)
+{
+    free(f->uv);
+    test_mesh_free(&f->tm);
+}
+
 /* ----------------------------------------------------------- SVG reader */
 
 struct svg {
@@ -268,31 +298,23 @@ static void test_svg_one_path_per_face(void)
 /* The subpixel rule on a big mesh in a small picture, counted from the UVs. */
 static void test_svg_decimates_small_faces(void)
 {
-    struct test_mesh tm;
-    CHECK(test_mesh_square(150, 0.1, 11, &tm) == 0, "out of memory");
-    double *uv = malloc(2 * (size_t)tm.nv * sizeof *uv);
-    for (int i = 0; uv && i < tm.nv; i++) {
-        uv[2 * i] = tm.xyz[3 * i];
-        uv[2 * i + 1] = tm.xyz[3 * i + 1];
-    }
-    struct ap_mesh m = test_mesh_view(&tm);
-    struct api_picture_input in = {0};
-    in.mesh = &m;
-    in.uv = uv;
-    in.scheme = AP_SCHEME_FLOATER;
+    struct flat fl = {0};
+    CHECK(test_mesh_square(150, 0.1, 11, &fl.tm) == 0, "out of memory");
     struct api_buf out;
     struct api_picture_report rep;
     struct svg s;
-    if (uv &&
-        render(&in, API_PICTURE_UV, API_PICTURE_SVG, 128, API_PICTURE_COLOR_NONE, &out, &rep) &&
+    api_buf_init(&out);
+    if (flat_map(&fl) &&
+        render(&fl.in, API_PICTURE_UV, API_PICTURE_SVG, 128, API_PICTURE_COLOR_NONE, &out, &rep) &&
         parse_svg(&out, &s)) {
+        const struct test_mesh *tm = &fl.tm;
         int big = 0;
-        for (int f = 0; f < tm.nf; f++) {
+        for (int f = 0; f < tm->nf; f++) {
             double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
             for (int k = 0; k < 3; k++) {
-                int v = tm.tri[3 * f + k];
-                double x = rep.uv_x0 + rep.uv_scale * uv[2 * v];
-                double y = rep.uv_y0 - rep.uv_scale * uv[2 * v + 1];
+                int v = tm->tri[3 * f + k];
+                double x = rep.uv_x0 + rep.uv_scale * fl.uv[2 * v];
+                double y = rep.uv_y0 - rep.uv_scale * fl.uv[2 * v + 1];
                 x0 = fmin(x0, x), x1 = fmax(x1, x), y0 = fmin(y0, y), y1 = fmax(y1, y);
             }
             big += fmax(x1 - x0, y1 - y0) >= API_PICTURE_SUBPIXEL;
@@ -300,15 +322,14 @@ static void test_svg_decimates_small_faces(void)
         CHECK(rep.faces_vector == big && s.faces_paths == big,
               "%d faces have a bounding box >= %g px, the report says %d, the SVG has %d paths",
               big, API_PICTURE_SUBPIXEL, rep.faces_vector, s.faces_paths);
-        CHECK(rep.faces_vector + rep.faces_raster == tm.nf, "%d + %d faces drawn of %d",
-              rep.faces_vector, rep.faces_raster, tm.nf);
+        CHECK(rep.faces_vector + rep.faces_raster == tm->nf, "%d + %d faces drawn of %d",
+              rep.faces_vector, rep.faces_raster, tm->nf);
         CHECK(s.raster_images == 1, "%d raster images, expected 1", s.raster_images);
         CHECK(s.elements < 200, "%d SVG elements for %d faces in a 128 px picture", s.elements,
-              tm.nf);
+              tm->nf);
     }
     api_buf_free(&out);
-    free(uv);
-    test_mesh_free(&tm);
+    flat_free(&fl);
 }
 
 static void test_png_size(void)
@@ -509,21 +530,15 @@ static void test_colorbar_range(void)
 
     /* an isometry (a flat grid mapped by its own coordinates): stretch and
      * area ratio are 1 on every face [S01] */
-    struct test_mesh tm;
-    CHECK(test_mesh_square(12, 0.1, 4, &tm) == 0, "out of memory");
-    double *uv = malloc(2 * (size_t)tm.nv * sizeof *uv);
-    for (int i = 0; uv && i < tm.nv; i++)
-        uv[2 * i] = tm.xyz[3 * i], uv[2 * i + 1] = tm.xyz[3 * i + 1];
-    struct ap_mesh m = test_mesh_view(&tm);
-    struct api_picture_input in = {0};
-    in.mesh = &m;
-    in.uv = uv;
+    struct flat fl = {0};
+    CHECK(test_mesh_square(12, 0.1, 4, &fl.tm) == 0, "out of memory");
     const enum api_picture_color q[] = {API_PICTURE_COLOR_STRETCH, API_PICTURE_COLOR_AREA};
-    for (int i = 0; uv && i < 2; i++) {
+    bool mapped = flat_map(&fl);
+    for (int i = 0; mapped && i < 2; i++) {
         struct api_buf out;
         struct api_picture_report rep;
         double blo, bhi;
-        if (render(&in, API_PICTURE_UV, API_PICTURE_SVG, 400, q[i], &out, &rep) &&
+        if (render(&fl.in, API_PICTURE_UV, API_PICTURE_SVG, 400, q[i], &out, &rep) &&
             bar_range(&out, &blo, &bhi))
             CHECK(fabs(rep.color_lo - 1) < 1e-9 && fabs(rep.color_hi - 1) < 1e-9 && blo == 1 &&
                       bhi == 1,
@@ -531,8 +546,7 @@ static void test_colorbar_range(void)
                   api_picture_color_name(q[i]), rep.color_lo, rep.color_hi, blo, bhi);
         api_buf_free(&out);
     }
-    free(uv);
-    test_mesh_free(&tm);
+    flat_free(&fl);
 }
 
 /* Light/dark changes along a line of pixels from (x0, y0) to (x1, y1);
@@ -554,19 +568,13 @@ static int transitions(cairo_surface_t *img, double x0, double y0, double x1, do
 
 static void test_flat_checkerboard(void)
 {
-    struct test_mesh tm; /* 6 x 6 vertices: faces do not line up with the squares */
-    CHECK(test_mesh_grid(6, 6, TEST_DIAG_SW_NE, 0, &tm) == 0, "out of memory");
-    double *uv = malloc(2 * (size_t)tm.nv * sizeof *uv);
-    for (int i = 0; uv && i < tm.nv; i++)
-        uv[2 * i] = tm.xyz[3 * i], uv[2 * i + 1] = tm.xyz[3 * i + 1];
-    struct ap_mesh m = test_mesh_view(&tm);
-    struct api_picture_input in = {0};
-    in.mesh = &m;
-    in.uv = uv;
+    struct flat fl = {0}; /* 6 x 6 vertices: faces do not line up with the squares */
+    CHECK(test_mesh_grid(6, 6, TEST_DIAG_SW_NE, 0, &fl.tm) == 0, "out of memory");
     struct api_buf out;
     struct api_picture_report rep;
-    if (uv && render(&in, API_PICTURE_TEXTURE, API_PICTURE_PNG, 512, API_PICTURE_COLOR_AUTO, &out,
-                     &rep)) {
+    api_buf_init(&out);
+    if (flat_map(&fl) && render(&fl.in, API_PICTURE_TEXTURE, API_PICTURE_PNG, 512,
+                                API_PICTURE_COLOR_AUTO, &out, &rep)) {
         CHECK(fabs(rep.view[2] - 1) < 1e-12, "the view of a patch in z = 0 is (%g, %g, %g)",
               rep.view[0], rep.view[1], rep.view[2]);
         cairo_surface_t *img = decode_png(&out);
@@ -594,8 +602,7 @@ static void test_flat_checkerboard(void)
             cairo_surface_destroy(img);
     }
     api_buf_free(&out);
-    free(uv);
-    test_mesh_free(&tm);
+    flat_free(&fl);
 }
 
 /* P(d) = sum_f A_f |n_f . d| */
@@ -681,76 +688,92 @@ static void expect_error(const struct api_picture_input *in, const struct api_pi
     api_buf_free(&out);
 }
 
-static void test_bad_input(void)
+/* Malformed input and options, for one format. */
+static void bad_input_for(struct flat *fl, enum api_picture_format fmt)
 {
-    struct test_mesh tm;
-    CHECK(test_mesh_square(5, 0, 1, &tm) == 0, "out of memory");
-    double *uv = calloc(2 * (size_t)tm.nv, sizeof *uv);
-    struct ap_mesh m = test_mesh_view(&tm);
-    for (int i = 0; uv && i < tm.nv; i++)
-        uv[2 * i] = tm.xyz[3 * i], uv[2 * i + 1] = tm.xyz[3 * i + 1];
-    struct api_picture_input in = {0};
-    in.mesh = &m;
-    in.uv = uv;
     struct api_picture_options o;
     api_picture_options_init(&o);
-    for (int fmt = 0; uv && fmt < API_PICTURE_FORMAT_COUNT; fmt++) {
-        o.format = (enum api_picture_format)fmt;
-        struct ap_mesh empty = {0, 0, NULL, NULL};
-        struct api_picture_input e = in;
-        e.mesh = &empty;
-        expect_error(&e, &o, API_CODE_CORE, AP_EEMPTY, "an empty mesh");
-        e = in;
-        e.uv = NULL;
-        expect_error(&e, &o, API_CODE_CORE, AP_EEMPTY, "no UVs");
-        expect_error(NULL, &o, API_CODE_CORE, AP_EEMPTY, "no input");
-        int saved = tm.tri[7];
-        tm.tri[7] = tm.nv;
-        expect_error(&in, &o, API_CODE_CORE, AP_EINDEX, "a face id out of range");
-        tm.tri[7] = saved;
-        uv[5] = NAN;
-        expect_error(&in, &o, API_CODE_CORE, AP_ENONFINITE, "a NaN UV");
-        uv[5] = tm.xyz[3 * 2 + 1];
-        o.kind = API_PICTURE_GRID;
-        expect_error(&in, &o, API_CODE_BAD_PARAMETER, AP_OK, "grid without a grid");
-        o.kind = API_PICTURE_FIELD;
-        expect_error(&in, &o, API_CODE_BAD_PARAMETER, AP_OK, "field without directions");
-        o.kind = API_PICTURE_UV;
-        o.color = API_PICTURE_COLOR_BETA;
-        expect_error(&in, &o, API_CODE_BAD_PARAMETER, AP_OK, "color=beta without beta_eff");
-        o.color = API_PICTURE_COLOR_AUTO;
-        o.size = API_PICTURE_SIZE_MAX + 1;
-        expect_error(&in, &o, API_CODE_BAD_PARAMETER, AP_OK, "size over the maximum");
-        o.size = 10;
-        expect_error(&in, &o, API_CODE_BAD_PARAMETER, AP_OK, "size under the minimum");
-        o.size = API_PICTURE_SIZE_DEFAULT;
+    o.format = fmt;
+    struct ap_mesh empty = {0, 0, NULL, NULL};
+    struct api_picture_input e = fl->in;
+    e.mesh = &empty;
+    expect_error(&e, &o, API_CODE_CORE, AP_EEMPTY, "an empty mesh");
+    e = fl->in;
+    e.uv = NULL;
+    expect_error(&e, &o, API_CODE_CORE, AP_EEMPTY, "no UVs");
+    expect_error(NULL, &o, API_CODE_CORE, AP_EEMPTY, "no input");
+    int saved = fl->tm.tri[7];
+    fl->tm.tri[7] = fl->tm.nv;
+    expect_error(&fl->in, &o, API_CODE_CORE, AP_EINDEX, "a face id out of range");
+    fl->tm.tri[7] = saved;
+    double saved_uv = fl->uv[5];
+    fl->uv[5] = NAN;
+    expect_error(&fl->in, &o, API_CODE_CORE, AP_ENONFINITE, "a NaN UV");
+    fl->uv[5] = saved_uv;
+    o.kind = API_PICTURE_GRID;
+    expect_error(&fl->in, &o, API_CODE_BAD_PARAMETER, AP_OK, "grid without a grid");
+    o.kind = API_PICTURE_FIELD;
+    expect_error(&fl->in, &o, API_CODE_BAD_PARAMETER, AP_OK, "field without directions");
+    o.kind = API_PICTURE_UV;
+    o.color = API_PICTURE_COLOR_BETA;
+    expect_error(&fl->in, &o, API_CODE_BAD_PARAMETER, AP_OK, "color=beta without beta_eff");
+    o.color = API_PICTURE_COLOR_AUTO;
+    o.size = API_PICTURE_SIZE_MAX + 1;
+    expect_error(&fl->in, &o, API_CODE_BAD_PARAMETER, AP_OK, "size over the maximum");
+    o.size = 10;
+    expect_error(&fl->in, &o, API_CODE_BAD_PARAMETER, AP_OK, "size under the minimum");
+    o.size = API_PICTURE_SIZE_DEFAULT;
+    o.kind = API_PICTURE_TEXTURE;
+    o.has_view = true;
+    expect_error(&fl->in, &o, API_CODE_BAD_PARAMETER, AP_OK, "view 0,0,0");
+    o.has_view = false;
+}
+
+/* Every vertex at one point: no view can show it (but with the field's
+ * directions given, so that is the error). */
+static void collapsed_mesh(struct flat *fl)
+{
+    size_t n = 3 * (size_t)fl->tm.nv;
+    double *saved = malloc(n * sizeof *saved), *h = calloc(3 * (size_t)fl->tm.nf, sizeof *h);
+    if (saved && h) {
+        memcpy(saved, fl->tm.xyz, n * sizeof *saved);
+        for (size_t i = 0; i < n; i++)
+            fl->tm.xyz[i] = 1.5;
+        struct api_picture_input in = fl->in;
+        in.directions = h;
+        struct api_picture_options o;
+        api_picture_options_init(&o);
         o.kind = API_PICTURE_TEXTURE;
-        o.has_view = true;
-        expect_error(&in, &o, API_CODE_BAD_PARAMETER, AP_OK, "view 0,0,0");
-        o.has_view = false;
-        /* every vertex at one point: no view can show it */
-        double *xyz = tm.xyz, saved_xyz[3 * 25];
-        memcpy(saved_xyz, xyz, sizeof saved_xyz);
-        for (int i = 0; i < 3 * tm.nv; i++)
-            xyz[i] = 1.5;
-        expect_error(&in, &o, API_CODE_BAD_PARAMETER, AP_OK, "a mesh collapsed to a point");
+        expect_error(&in, &o, API_CODE_BAD_PARAMETER, AP_OK, "texture of a collapsed mesh");
         o.kind = API_PICTURE_FIELD;
         expect_error(&in, &o, API_CODE_BAD_PARAMETER, AP_OK, "field of a collapsed mesh");
-        memcpy(xyz, saved_xyz, sizeof saved_xyz);
-        o.kind = API_PICTURE_UV;
+        memcpy(fl->tm.xyz, saved, n * sizeof *saved);
     }
+    free(saved);
+    free(h);
+}
+
+static void test_bad_input(void)
+{
+    struct flat fl = {0};
+    CHECK(test_mesh_square(5, 0, 1, &fl.tm) == 0, "out of memory");
+    if (!flat_map(&fl)) {
+        flat_free(&fl);
+        return;
+    }
+    for (int fmt = 0; fmt < API_PICTURE_FORMAT_COUNT; fmt++)
+        bad_input_for(&fl, (enum api_picture_format)fmt);
+    collapsed_mesh(&fl);
     /* a UV map collapsed to a point is a picture (every face degenerate, ringed) */
-    for (int i = 0; uv && i < 2 * tm.nv; i++)
-        uv[i] = 0.5;
+    for (int i = 0; i < 2 * fl.tm.nv; i++)
+        fl.uv[i] = 0.5;
     struct api_buf out;
     struct api_picture_report rep;
-    if (uv &&
-        render(&in, API_PICTURE_UV, API_PICTURE_SVG, 256, API_PICTURE_COLOR_STRETCH, &out, &rep))
-        CHECK(rep.degenerate == tm.nf && isnan(rep.color_lo), "%d degenerate of %d, range %g",
-              rep.degenerate, tm.nf, rep.color_lo);
+    if (render(&fl.in, API_PICTURE_UV, API_PICTURE_SVG, 256, API_PICTURE_COLOR_STRETCH, &out, &rep))
+        CHECK(rep.degenerate == fl.tm.nf && isnan(rep.color_lo), "%d degenerate of %d, range %g",
+              rep.degenerate, fl.tm.nf, rep.color_lo);
     api_buf_free(&out);
-    free(uv);
-    test_mesh_free(&tm);
+    flat_free(&fl);
 }
 
 static void test_names(void)

@@ -1,8 +1,8 @@
 /*
- * picture_edges.c -- the mesh's edges, once each, and which of them are on
- * the boundary (used by exactly one face), for the wireframe and the
- * boundary line of the UV pictures; and the mean edge length that scales the
- * field's segments.
+ * picture_mesh.c -- what the pictures need to know of the mesh: its edges,
+ * once each, and which of them are on the boundary (used by exactly one
+ * face), for the wireframe and the boundary line of the UV pictures; the
+ * mean edge length that scales the field's segments; the faces' normals.
  *
  * All edges: each face side (a, b) is filed under min(a, b) with max(a, b)
  * (a counting sort, O(F)); within a vertex's short list, equal partners are
@@ -213,4 +213,16 @@ double pic_mean_edge_length(const struct ap_mesh *m)
                         (a[2] - b[2]) * (a[2] - b[2]));
         }
     return count > 0 ? sum / (3.0 * count) : 0.0;
+}
+
+void pic_face_cross(const struct ap_mesh *m, int f, double n[3])
+{
+    const int *t = m->tri + 3 * (size_t)f;
+    const double *p = m->xyz + 3 * (size_t)t[0], *q = m->xyz + 3 * (size_t)t[1],
+                 *r = m->xyz + 3 * (size_t)t[2];
+    double e1[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
+    double e2[3] = {r[0] - p[0], r[1] - p[1], r[2] - p[2]};
+    n[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    n[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    n[2] = e1[0] * e2[1] - e1[1] * e2[0];
 }
