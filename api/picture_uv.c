@@ -5,20 +5,20 @@
  * grid picture draws its lattice on the same layout).
  *
  * Layout (N = size, the picture's width): font f = N/42 (9..28 px), margin
- * m = 1.6 f (the corners' labels sit in it), a panel 8.5 f wide at the right when N >= 256
- * (under that, a thumbnail: no panel, no labels, m = 0.6 f); the UV
- * window is [0,1]^2 grown to the UVs' bounding box, but not beyond
- * [-0.5, 1.5]^2, scaled to fill N - 2m - panel pixels.
+ * m = 1.6 f (the corners' labels sit in it), a panel 8.5 f wide at the
+ * right when N >= 256 (under that, a thumbnail: no panel, no labels,
+ * m = 0.6 f); the UV window is [0,1]^2 grown to the UVs' bounding box, but
+ * not beyond [-0.5, 1.5]^2, scaled to fill N - 2m - panel pixels.
  *
- * Drawing order: the raster layer (faces under API_PICTURE_SUBPIXEL px;
- * when there is one, the polygon faces' colour too, under them, so no white
- * hairline shows where a polygon meets raster faces),
- * the polygon faces (unflipped first, then the flipped ones over them), the
- * wireframe (edges at least 6 px long; white at 45 % over the colour map,
- * dark at 35 % over the neutral fill), the grid lattice, the
- * boundary, the corners, markers for flipped faces under 20 px^2 (a
- * sliver's red would not show) and for degenerate faces (at most one per 6 px cell, so a mesh of degenerate faces
- * cannot flood the picture), the panel.
+ * Drawing order: the raster layer (faces under API_PICTURE_SUBPIXEL px; when
+ * there is one, the polygon faces' colour too, under them, so no white
+ * hairline shows where a polygon meets raster faces); the polygon faces
+ * (unflipped first, then the flipped ones over them); the wireframe (edges
+ * at least 6 px long; white at 45 % over the colour map, dark at 35 % over
+ * the neutral fill); the grid lattice; the boundary; the corners; markers
+ * for flipped faces under 20 px^2 (a sliver's red would not show) and for
+ * degenerate faces, at most one per 6 px cell (a mesh of degenerate faces
+ * cannot flood the picture); the panel.
  */
 #include <math.h>
 #include <stdio.h>
