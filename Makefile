@@ -17,9 +17,9 @@ ALLCFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) $(SAN) -MMD -MP
 CPPFLAGS += -I. -I/usr/include/suitesparse
 
 CORE_LIBS   = -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm
-API_LIBS    = -lcjson -lpthread
+API_LIBS    = -lcjson -lcairo -lpthread
 SERVER_LIBS = -lmicrohttpd -lpthread
-TEST_LIBS   = -lcurl -lpthread -lquadmath
+TEST_LIBS   = -lcurl -lpthread -lquadmath -lexpat -lfontconfig
 
 CORE_SRC   = $(wildcard core/*.c)
 API_SRC    = $(wildcard api/*.c)
