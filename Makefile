@@ -136,3 +136,12 @@ $(BUILD)/obj/tests/support/testlib.o: CPPFLAGS += -DAP_SOURCE_DIR='"$(CURDIR)"'
 
 # server/openapi.c embeds server/openapi.json with .incbin, which -MMD cannot see.
 $(BUILD)/obj/server/openapi.o: server/openapi.json
+
+# server/static_files.c embeds the web viewer (server/viewer/) and three.js
+# from Debian's libjs-three (THREE_DIR) the same way.
+THREE_DIR ?= /usr/share/javascript/three
+THREE_FILES = $(THREE_DIR)/build/three.module.js $(THREE_DIR)/examples/jsm/controls/OrbitControls.js
+$(BUILD)/obj/server/static_files.o: CPPFLAGS += -DSRV_THREE_DIR='"$(THREE_DIR)"'
+$(BUILD)/obj/server/static_files.o: $(wildcard server/viewer/*) $(THREE_FILES)
+$(THREE_FILES):
+	@echo "$@ is missing: install libjs-three (scripts/install-deps.sh)" >&2; exit 1

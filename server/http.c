@@ -23,10 +23,11 @@
 
 struct route {
     const char *method, *path;
+    enum srv_route_match match;
 };
 
 static const struct route routes[SRV_ROUTE_COUNT] = {
-#define SRV_ROUTE_ROW_(id, method, path) [id] = {method, path},
+#define SRV_ROUTE_ROW_(id, method, path, match) [id] = {method, path, match},
     SRV_ROUTES(SRV_ROUTE_ROW_)
 #undef SRV_ROUTE_ROW_
 };
@@ -36,9 +37,11 @@ static const struct route routes[SRV_ROUTE_COUNT] = {
 
 static int find_route(const char *url)
 {
-    for (int i = 0; i < SRV_ROUTE_COUNT; i++)
-        if (!strcmp(url, routes[i].path))
+    for (int i = 0; i < SRV_ROUTE_COUNT; i++) {
+        const char *p = routes[i].path;
+        if (routes[i].match == SRV_PREFIX ? !strncmp(url, p, strlen(p)) : !strcmp(url, p))
             return i;
+    }
     return -1;
 }
 

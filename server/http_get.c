@@ -1,6 +1,6 @@
 /*
- * http_get.c -- the GET routes: health, readiness, metrics, version and
- * the OpenAPI document.
+ * http_get.c -- the GET routes: health, readiness, metrics, version, the
+ * OpenAPI document and the web viewer's files (static_files.c).
  */
 #include "server/http_request.h"
 
@@ -8,6 +8,7 @@
 
 #include "core/ap.h"
 #include "server/routes.h"
+#include "server/static_files.h"
 
 static enum MHD_Result json_text(struct request *rq, struct MHD_Connection *conn, int status,
                                  struct api_buf *b, int retry)
@@ -82,6 +83,9 @@ enum MHD_Result srv_get_route(struct request *rq, struct MHD_Connection *conn)
     case SRV_ROUTE_OPENAPI:
         return srv_send_static(rq, conn, 200, api_ctype_json, rq->srv->openapi,
                                rq->srv->openapi_len);
+    case SRV_ROUTE_VIEWER:
+    case SRV_ROUTE_STATIC:
+        return srv_static_answer(rq, conn);
     default:
         return srv_send_problem(rq, conn, API_CODE_INTERNAL, NULL, "route %d has no handler",
                                 rq->route);

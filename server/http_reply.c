@@ -68,6 +68,13 @@ enum MHD_Result srv_send_static(struct request *rq, struct MHD_Connection *conn,
         false);
 }
 
+enum MHD_Result srv_send_response(struct request *rq, struct MHD_Connection *conn, int status,
+                                  struct MHD_Response *resp, const char *ctype, size_t bytes)
+{
+    rq->bytes = bytes;
+    return queue_response(rq, conn, status, resp, ctype, NULL, 0, false);
+}
+
 int srv_retry_after_seconds(struct srv_server *s)
 {
     double mean = srv_metrics_mean_solve(s->metrics);

@@ -59,6 +59,10 @@ enum MHD_Result srv_send_buffer(struct request *rq, struct MHD_Connection *conn,
                                 int retry_after, bool close);
 enum MHD_Result srv_send_static(struct request *rq, struct MHD_Connection *conn, int status,
                                 const char *ctype, const char *data, size_t len);
+/* Queues resp, which the caller made and added its own headers to (NULL:
+ * out of memory, close); bytes: the body's size, for the log line. */
+enum MHD_Result srv_send_response(struct request *rq, struct MHD_Connection *conn, int status,
+                                  struct MHD_Response *resp, const char *ctype, size_t bytes);
 enum MHD_Result srv_send_error(struct request *rq, struct MHD_Connection *conn,
                                const struct api_error *err, const char *allow);
 enum MHD_Result srv_send_problem(struct request *rq, struct MHD_Connection *conn,

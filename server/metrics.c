@@ -34,7 +34,7 @@ struct srv_metrics {
 static const char *route_label(int r)
 {
     static const char *const paths[] = {
-#define SRV_ROUTE_PATH_(id, method, path) path,
+#define SRV_ROUTE_PATH_(id, method, path, match) path,
         SRV_ROUTES(SRV_ROUTE_PATH_)
 #undef SRV_ROUTE_PATH_
     };

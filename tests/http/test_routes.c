@@ -7,6 +7,7 @@
  * OpenAPI document lists exactly the routes in server/routes.h.
  */
 #include <cjson/cJSON.h>
+#include <ctype.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -15,6 +16,7 @@
 #include "api/params.h"
 #include "core/ap.h"
 #include "server/routes.h"
+#include "server/static_files.h"
 #include "tests/support/http_client.h"
 #include "tests/support/testlib.h"
 
@@ -118,6 +120,48 @@ static void test_metrics_after_requests(void)
     http_resp_free(&r);
 }
 
+static const struct {
+    const char *method, *path;
+    enum srv_route_match match;
+} route_table[] = {
+#define ROW(id, method, path, match) {method, path, match},
+    SRV_ROUTES(ROW)
+#undef ROW
+};
+static const int nroutes = (int)(sizeof route_table / sizeof route_table[0]);
+
+/* The path OpenAPI documents route i under: a prefix row's tree as
+ * "<prefix>{asset}" (routes.h). */
+static void documented_path(int i, char *out, size_t n)
+{
+    snprintf(out, n, "%s%s", route_table[i].path,
+             route_table[i].match == SRV_PREFIX ? "{asset}" : "");
+}
+
+/* A path that route i answers 200 on: a prefix row's first embedded file. */
+static const char *answering_path(int i)
+{
+    static const char *const assets[] = {
+#define ASSET(sym, path, file, ctype, cache) path,
+        SRV_STATIC_ASSETS(ASSET)
+#undef ASSET
+    };
+    const char *p = route_table[i].path;
+    for (size_t k = 0; route_table[i].match == SRV_PREFIX && k < sizeof assets / sizeof *assets;
+         k++)
+        if (!strncmp(assets[k], p, strlen(p)))
+            return assets[k];
+    return p;
+}
+
+static void upper_method(const char *m, char *out, size_t n, bool lower)
+{
+    size_t k = 0;
+    for (; m[k] && k + 1 < n; k++)
+        out[k] = (char)(lower ? tolower((unsigned char)m[k]) : toupper((unsigned char)m[k]));
+    out[k] = '\0';
+}
+
 static void test_openapi_lists_exactly_the_routes(void)
 {
     struct http_resp r;
@@ -127,14 +171,8 @@ static void test_openapi_lists_exactly_the_routes(void)
     const cJSON *ver = cJSON_GetObjectItemCaseSensitive(doc, "openapi");
     CHECK(cJSON_IsString(ver) && !strncmp(ver->valuestring, "3.1", 3), "not OpenAPI 3.1");
     const cJSON *paths = cJSON_GetObjectItemCaseSensitive(doc, "paths");
-    static const struct {
-        const char *method, *path;
-    } table[] = {
-#define ROW(id, method, path) {method, path},
-        SRV_ROUTES(ROW)
-#undef ROW
-    };
-    int ntable = (int)(sizeof table / sizeof table[0]), ndoc = 0;
+    int ndoc = 0;
+    char method[16], where[256];
     /* Every documented operation is in the server's table... */
     const cJSON *p;
     cJSON_ArrayForEach(p, paths)
@@ -142,41 +180,34 @@ static void test_openapi_lists_exactly_the_routes(void)
         const cJSON *op;
         cJSON_ArrayForEach(op, p)
         {
-            char method[16];
-            size_t k = 0;
-            for (; op->string[k] && k + 1 < sizeof method; k++)
-                method[k] = (char)(op->string[k] -
-                                   (op->string[k] >= 'a' && op->string[k] <= 'z' ? 'a' - 'A' : 0));
-            method[k] = '\0';
+            upper_method(op->string, method, sizeof method, false);
             bool found = false;
-            for (int i = 0; i < ntable; i++)
-                found = found ||
-                        (!strcmp(table[i].path, p->string) && !strcmp(table[i].method, method));
+            for (int i = 0; i < nroutes; i++) {
+                documented_path(i, where, sizeof where);
+                found =
+                    found || (!strcmp(where, p->string) && !strcmp(route_table[i].method, method));
+            }
             CHECK(found, "documented %s %s is not a route of the server", method, p->string);
             ndoc++;
         }
     }
     /* ...and every route of the table is documented and really answers. */
-    CHECK(ndoc == ntable, "%d documented operations, %d routes", ndoc, ntable);
-    for (int i = 0; i < ntable; i++) {
-        const cJSON *item = cJSON_GetObjectItemCaseSensitive(paths, table[i].path);
-        char lower[16];
-        size_t k = 0;
-        for (; table[i].method[k] && k + 1 < sizeof lower; k++)
-            lower[k] = (char)(table[i].method[k] + 'a' - 'A');
-        lower[k] = '\0';
-        CHECK(item && cJSON_GetObjectItemCaseSensitive(item, lower), "%s %s undocumented",
-              table[i].method, table[i].path);
+    CHECK(ndoc == nroutes, "%d documented operations, %d routes", ndoc, nroutes);
+    for (int i = 0; i < nroutes; i++) {
+        documented_path(i, where, sizeof where);
+        upper_method(route_table[i].method, method, sizeof method, true);
+        const cJSON *item = cJSON_GetObjectItemCaseSensitive(paths, where);
+        CHECK(item && cJSON_GetObjectItemCaseSensitive(item, method), "%s %s undocumented",
+              route_table[i].method, where);
+        bool post = !strcmp(route_table[i].method, "POST");
         struct http_resp a;
-        struct http_req q = {.method = table[i].method,
-                             .path = table[i].path,
-                             .content_type = "model/obj",
-                             .body = tiny,
-                             .len = !strcmp(table[i].method, "POST") ? tiny_len : 0};
-        if (strcmp(table[i].method, "POST") != 0)
-            q.body = NULL, q.content_type = NULL;
+        struct http_req q = {.method = route_table[i].method,
+                             .path = answering_path(i),
+                             .content_type = post ? "model/obj" : NULL,
+                             .body = post ? tiny : NULL,
+                             .len = post ? tiny_len : 0};
         http_do(&D, &q, &a);
-        CHECK(a.status == 200, "%s %s answers %ld", table[i].method, table[i].path, a.status);
+        CHECK(a.status == 200, "%s %s answers %ld", route_table[i].method, q.path, a.status);
         http_resp_free(&a);
     }
     cJSON_Delete(doc);
