@@ -141,7 +141,8 @@ $(BUILD)/obj/server/openapi.o: server/openapi.json
 # from Debian's libjs-three (THREE_DIR) the same way.
 THREE_DIR ?= /usr/share/javascript/three
 THREE_FILES = $(THREE_DIR)/build/three.module.js $(THREE_DIR)/examples/jsm/controls/OrbitControls.js
-$(BUILD)/obj/server/static_files.o: CPPFLAGS += -DSRV_THREE_DIR='"$(THREE_DIR)"'
+$(BUILD)/obj/server/static_files.o $(BUILD)/obj/tests/http/test_static.o: \
+    CPPFLAGS += -DSRV_THREE_DIR='"$(THREE_DIR)"'
 $(BUILD)/obj/server/static_files.o: $(wildcard server/viewer/*) $(THREE_FILES)
 $(THREE_FILES):
 	@echo "$@ is missing: install libjs-three (scripts/install-deps.sh)" >&2; exit 1

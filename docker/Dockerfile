@@ -31,6 +31,8 @@ FROM debian:12-slim
 #   libopenblas0-pthread                     BLAS/LAPACK behind UMFPACK (provides libblas.so.3)
 #   busybox                                  `busybox wget` for the HEALTHCHECK (0.8 MB; curl
 #                                            would bring libcurl and a dozen libraries)
+# The web viewer (GET /) and three.js are embedded in anisoparamd at build
+# time (libjs-three is a build-stage package only), so nothing more here.
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
         libmicrohttpd12 libcjson1 \

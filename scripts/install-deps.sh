@@ -1,19 +1,29 @@
 #!/bin/sh
 # Installs the Debian packages anisoparam's build, tests and benchmarks need,
 # only those that are missing. Used by the README, .ci/run and docker/.
-#   scripts/install-deps.sh            build + tests (+ nginx for the scale-out test)
+#   scripts/install-deps.sh            build + tests (+ nginx for the scale-out test,
+#                                      Chromium for the viewer's browser test)
 #   scripts/install-deps.sh --build    build only (the Dockerfile's build stage)
 #   scripts/install-deps.sh --bench    also the load generator for `make bench`
 set -eu
 
-BUILD_PKGS="build-essential pkg-config libsuitesparse-dev libopenblas-dev libmicrohttpd-dev libcjson-dev"
-TEST_PKGS="libcurl4-openssl-dev curl nginx-light"
+# libjs-three: three.js, embedded in the daemon at build time for the web
+# viewer (server/static_files.c); the runtime needs nothing of it.
+BUILD_PKGS="build-essential pkg-config libsuitesparse-dev libopenblas-dev libmicrohttpd-dev libcjson-dev libjs-three"
+# chromium: the viewer's browser test (tests/scripts/browser.sh), which also
+# needs Node.js >= 20 and npm (playwright-core comes from npm, pinned).
+TEST_PKGS="libcurl4-openssl-dev curl nginx-light chromium"
 BENCH_PKGS="wrk"
 
 case "${1:-}" in
 --build) PKGS="$BUILD_PKGS" ;;
 --bench) PKGS="$BUILD_PKGS $TEST_PKGS $BENCH_PKGS" ;;
 *) PKGS="$BUILD_PKGS $TEST_PKGS" ;;
+esac
+# Node.js: Debian's only where there is none (a newer one may be installed
+# from elsewhere, and Debian's npm would conflict with it).
+case " $PKGS " in
+*" chromium "*) command -v node >/dev/null 2>&1 || PKGS="$PKGS nodejs npm" ;;
 esac
 
 missing=""

@@ -17,6 +17,7 @@ import { spawn } from 'node:child_process';
 import { mkdirSync, readFileSync, existsSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { chromium } from 'playwright-core';
+import { parseMesh } from '../../server/viewer/mesh_parse.js';
 
 const ROOT = resolve(new URL('../..', import.meta.url).pathname);
 const BUILD = resolve(ROOT, process.env.BUILD || 'build');
@@ -124,6 +125,19 @@ async function main() {
   });
   page.on('request', (r) => { if (r.method() === 'POST' && r.url().endsWith('/v1/parameterize')) posts.push(r.url()); });
   const shot = (name) => page.screenshot({ path: resolve(SHOTS, `${name}.png`) });
+
+  await test('the viewer reads each mesh format as the daemon does: the same vertices and triangles', async () => {
+    const files = ['examples/patch.obj', 'tests/data/api_square.off', 'tests/data/api_square.json', 'tests/data/api_polygons.obj'];
+    for (const f of files) {
+      const bytes = readFileSync(resolve(ROOT, f));
+      const form = new FormData();
+      form.append('mesh', new Blob([bytes]), f);
+      const doc = await (await fetch(`${base}/v1/parameterize`, { method: 'POST', body: form })).json();
+      const m = parseMesh(bytes.toString('utf8'));
+      check(doc.mesh && m.nv === doc.mesh.vertices && m.nf === doc.mesh.faces,
+        `${f}: viewer ${m.nv} vertices, ${m.nf} triangles; daemon ${JSON.stringify(doc.mesh)}`);
+    }
+  });
 
   await test('the page and its assets load with no console error and no failed request', async () => {
     await page.goto(`${base}/`);

@@ -3,14 +3,17 @@
 # Debian's Chromium with playwright-core (pinned in tests/browser/
 # package-lock.json, installed here with `npm ci` when missing) against
 # build/anisoparamd. Screenshots go to $BUILD/browser/.
-# Without Chromium or Node.js (scripts/install-deps.sh installs both) the
-# test is skipped, except under CI, where that is a failure.
+# Without Chromium or Node.js >= 20 (scripts/install-deps.sh installs
+# Chromium, and Node.js where there is none) the test is skipped, except
+# under CI, where that is a failure.
 BUILD=${BUILD:-build}
 export BUILD
 dir=tests/browser
 
 missing=""
 command -v node >/dev/null 2>&1 || missing="$missing node"
+command -v node >/dev/null 2>&1 && [ "$(node -p 'process.versions.node.split(".")[0]')" -lt 20 ] &&
+    missing="$missing node>=20"
 command -v npm >/dev/null 2>&1 || missing="$missing npm"
 [ -x /usr/lib/chromium/chromium ] || [ -x /usr/bin/chromium ] || [ -n "${CHROMIUM:-}" ] || missing="$missing chromium"
 if [ -n "$missing" ]; then
