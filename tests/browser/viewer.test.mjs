@@ -17,7 +17,6 @@ import { spawn } from 'node:child_process';
 import { mkdirSync, readFileSync, existsSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { chromium } from 'playwright-core';
-import { parseMesh } from '../../server/viewer/mesh_parse.js';
 
 const ROOT = resolve(new URL('../..', import.meta.url).pathname);
 const BUILD = resolve(ROOT, process.env.BUILD || 'build');
@@ -35,6 +34,10 @@ const EXAMPLE_MESH = resolve(ROOT, 'examples/patch.obj');
 const EXAMPLE_DIRS = resolve(ROOT, 'examples/directions.txt');
 const CLOSED_MESH = resolve(ROOT, 'tests/data/http_closed.obj');
 const WAIT = 20000;
+// The page's mesh reader, as the browser gets it: server/viewer/ has no
+// package.json saying its .js files are modules, so it is loaded as text.
+const { parseMesh } = await import(`data:text/javascript,${encodeURIComponent(
+  readFileSync(resolve(ROOT, 'server/viewer/mesh_parse.js'), 'utf8'))}`);
 
 let passed = 0, failed = 0, n = 0;
 const log = (s) => process.stdout.write(`${s}\n`);
