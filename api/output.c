@@ -17,39 +17,97 @@
 #include <string.h>
 
 #include "api/mesh_io.h"
+#include "api/picture.h"
 #include "api/result_json.h"
 
-static void render_document(const struct api_request *r, const struct api_solution *s,
-                            struct api_buf *out)
+static bool render_document(const struct api_request *r, const struct api_solution *s,
+                            struct api_buf *out, struct api_error *err)
 {
+    (void)err;
     struct api_document d = {&s->res, s->has_approx ? &s->approx : NULL, s->approx_ms,
                              api_request_value(r, API_P_PER_VERTEX)->flag};
     api_result_json(&d, out);
+    return true;
 }
 
-static void render_mesh_obj(const struct api_request *r, const struct api_solution *s,
-                            struct api_buf *out)
+static bool render_mesh_obj(const struct api_request *r, const struct api_solution *s,
+                            struct api_buf *out, struct api_error *err)
 {
-    (void)r;
+    (void)r, (void)err;
     api_obj_write_uv(&s->mesh, s->res.uv, out);
+    return true;
 }
 
-static void render_grid_obj(const struct api_request *r, const struct api_solution *s,
-                            struct api_buf *out)
+static bool render_grid_obj(const struct api_request *r, const struct api_solution *s,
+                            struct api_buf *out, struct api_error *err)
 {
-    (void)r;
+    (void)r, (void)err;
     api_obj_write_grid(&s->res.grid, out);
+    return true;
+}
+
+static bool needs_grid(const struct api_request *r, struct api_error *err)
+{
+    if (!api_request_value(r, API_P_GRID)->set)
+        return api_fail(err, API_CODE_BAD_PARAMETER,
+                        "this answer needs the grid parameter (grid=RxC, --grid RxC)");
+    return true;
+}
+
+/* picture=grid draws the grid, picture=field the directions. */
+static bool picture_check(const struct api_request *r, struct api_error *err)
+{
+    int kind = api_request_value(r, API_P_PICTURE)->index;
+    if (kind == API_PICTURE_GRID && !api_request_value(r, API_P_GRID)->set)
+        return api_fail(err, API_CODE_BAD_PARAMETER,
+                        "picture=grid needs the grid parameter (grid=RxC, --grid RxC)");
+    if (kind == API_PICTURE_FIELD && !api_request_value(r, API_P_DIRECTIONS)->set && !r->directions)
+        return api_fail(err, API_CODE_BAD_PARAMETER,
+                        "picture=field needs a direction field (directions)");
+    return true;
+}
+
+static bool render_picture(const struct api_request *r, const struct api_solution *s,
+                           enum api_picture_format format, struct api_buf *out,
+                           struct api_error *err)
+{
+    struct api_picture_input in;
+    struct api_picture_options po;
+    const struct api_value *view = api_request_value(r, API_P_PICTURE_VIEW);
+    api_picture_input_from_result(&in, &s->mesh, &s->res, r->directions);
+    api_picture_options_init(&po);
+    po.kind = (enum api_picture_kind)api_request_value(r, API_P_PICTURE)->index;
+    po.format = format;
+    po.size = (int)api_request_value(r, API_P_PICTURE_SIZE)->num;
+    po.color = (enum api_picture_color)api_request_value(r, API_P_PICTURE_COLOR)->index;
+    po.has_view = view->set;
+    memcpy(po.view, view->vec, sizeof po.view);
+    return api_picture_render(&in, &po, out, NULL, err);
+}
+
+static bool render_svg(const struct api_request *r, const struct api_solution *s,
+                       struct api_buf *out, struct api_error *err)
+{
+    return render_picture(r, s, API_PICTURE_SVG, out, err);
+}
+
+static bool render_png(const struct api_request *r, const struct api_solution *s,
+                       struct api_buf *out, struct api_error *err)
+{
+    return render_picture(r, s, API_PICTURE_PNG, out, err);
 }
 
 const struct api_output_format api_output_formats[] = {
-    {"json", "application/json", API_P_OUT_JSON, false, render_document},
-    {"mesh", "model/obj", API_P_OUT_OBJ, false, render_mesh_obj},
-    {"grid", "model/obj", API_P_OUT_GRID_OBJ, true, render_grid_obj},
+    {"json", "application/json", API_P_OUT_JSON, NULL, render_document},
+    {"mesh", "model/obj", API_P_OUT_OBJ, NULL, render_mesh_obj},
+    {"grid", "model/obj", API_P_OUT_GRID_OBJ, needs_grid, render_grid_obj},
+    {"picture", "image/svg+xml", API_P_OUT_SVG, picture_check, render_svg},
+    {"picture", "image/png", API_P_OUT_PNG, picture_check, render_png},
 };
 const int api_output_format_count = (int)(sizeof api_output_formats / sizeof api_output_formats[0]);
 
-const char *const api_output_names[] = {"json", "obj", "mesh", "grid", NULL};
-static const char *const output_what[] = {"json", "mesh", "mesh", "grid"};
+const char *const api_output_names[] = {"json", "obj", "mesh", "grid", "picture", NULL};
+static const char *const output_what[] = {"json", "mesh", "mesh", "grid", "picture"};
 
 /* The media type of an Accept element, lower-cased, without parameters. */
 static const char *media_range(const char *p, char *out, size_t n)
@@ -110,16 +168,14 @@ int api_output_negotiate(int output, const char *accept, struct api_error *err)
 bool api_output_check(int format, const struct api_request *r, struct api_error *err)
 {
     const struct api_output_format *f = &api_output_formats[format];
-    if (f->needs_grid && !api_request_value(r, API_P_GRID)->set)
-        return api_fail(err, API_CODE_BAD_PARAMETER,
-                        "the %s output needs the grid parameter (grid=RxC, --grid RxC)", f->what);
-    return true;
+    return !f->check || f->check(r, err);
 }
 
 bool api_render(int format, const struct api_request *r, const struct api_solution *s,
                 struct api_buf *out, struct api_error *err)
 {
-    api_output_formats[format].render(r, s, out);
+    if (!api_output_formats[format].render(r, s, out, err))
+        return false;
     if (out->failed)
         return api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory writing the %s answer",
                         api_output_formats[format].what);

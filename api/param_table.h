@@ -36,10 +36,31 @@ API_PARAM(PARAMS, .name = "params", .type = API_T_TEXT, .where = API_IN_FORM,
 API_PARAM(OUTPUT, .name = "output", .type = API_T_ENUM, .where = API_IN_QUERY,
           .choices = api_output_names, .def = "json",
           .help = "what to answer: json (the document), obj or mesh (the input mesh with its "
-                  "UVs), grid (the remeshed grid as a quad mesh)")
+                  "UVs), grid (the remeshed grid as a quad mesh), picture (with Accept: "
+                  "image/svg+xml or image/png)")
+API_PARAM(PICTURE, .name = "picture", .type = API_T_ENUM, .where = API_IN_ALL,
+          .choices = api_picture_kind_names, .def = "uv", .metavar = "NAME",
+          .help = "the picture the svg and png answers show: uv (the UV layout, coloured), grid "
+                  "(the remeshed grid over it), texture (a checkerboard through the map), field "
+                  "(the direction field on the surface)")
+API_PARAM(PICTURE_SIZE, .name = "picture_size", .alias = "size", .type = API_T_INT,
+          .where = API_IN_ALL, .lo = API_PICTURE_SIZE_MIN, .hi = API_PICTURE_SIZE_MAX, .def = "512",
+          .metavar = "N", .help = "pixels of the picture's longer side")
+API_PARAM(PICTURE_COLOR, .name = "picture_color", .alias = "color", .type = API_T_ENUM,
+          .where = API_IN_ALL, .choices = api_picture_color_names, .def = "auto", .metavar = "Q",
+          .help = "what colours the uv and grid pictures: beta (beta_eff / beta), stretch, area "
+                  "(area ratio), none; auto: beta for clamped with beta > 0, else stretch")
+API_PARAM(PICTURE_VIEW, .name = "picture_view", .alias = "view", .type = API_T_VEC3,
+          .where = API_IN_ALL, .metavar = "x,y,z",
+          .help = "texture and field pictures: the direction towards the eye (default: the one of "
+                  "least area foreshortening)")
 API_PARAM(OUT_JSON, .name = "out_json", .type = API_T_TEXT, .where = API_IN_CLI, .metavar = "FILE",
           .help = "write the JSON document here (default: standard output)")
 API_PARAM(OUT_OBJ, .name = "out_obj", .type = API_T_TEXT, .where = API_IN_CLI, .metavar = "FILE",
           .help = "write the input mesh with its UVs (vt lines, f v/vt)")
 API_PARAM(OUT_GRID_OBJ, .name = "out_grid_obj", .type = API_T_TEXT, .where = API_IN_CLI,
           .metavar = "FILE", .help = "write the remeshed grid as an OBJ quad mesh (needs --grid)")
+API_PARAM(OUT_SVG, .name = "out_svg", .type = API_T_TEXT, .where = API_IN_CLI, .metavar = "FILE",
+          .help = "write the picture (--picture) as SVG")
+API_PARAM(OUT_PNG, .name = "out_png", .type = API_T_TEXT, .where = API_IN_CLI, .metavar = "FILE",
+          .help = "write the picture (--picture) as PNG")

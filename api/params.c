@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "api/output.h"
+#include "api/picture.h"
 #include "core/ap.h"
 
 const struct api_param api_params[API_P_COUNT] = {
@@ -35,9 +36,13 @@ static bool name_is(const char *name, const char *s, size_t len, bool dashes)
 int api_param_find(const char *name, size_t len, unsigned where)
 {
     bool dashes = (where & API_IN_JSON) == 0; /* JSON members are spelled exactly */
-    for (int id = 0; id < API_P_COUNT; id++)
-        if ((api_params[id].where & where) && name_is(api_params[id].name, name, len, dashes))
+    for (int id = 0; id < API_P_COUNT; id++) {
+        const struct api_param *p = &api_params[id];
+        if ((p->where & where) &&
+            (name_is(p->name, name, len, dashes) ||
+             (p->alias && (where & API_IN_HTTP) && name_is(p->alias, name, len, dashes))))
             return id;
+    }
     return -1;
 }
 
@@ -75,6 +80,12 @@ void api_param_describe(int id, struct api_buf *b)
     case API_T_NUMBER:
     case API_T_GRID:
         bound_text(b, p);
+        break;
+    case API_T_INT:
+        api_buf_printf(b, "an integer in [%g, %g]", p->lo, p->hi);
+        break;
+    case API_T_VEC3:
+        api_buf_puts(b, "three finite numbers \"x,y,z\", not all zero");
         break;
     case API_T_BOOL:
         api_buf_puts(b, "1, true, 0 or false");
@@ -161,6 +172,28 @@ static bool parse_number(const struct api_param *p, const char *s, double *out)
     return true;
 }
 
+static bool parse_int(const struct api_param *p, const char *s, double *out)
+{
+    double x;
+    if (!parse_number(p, s, &x) || x != floor(x))
+        return false;
+    *out = x;
+    return true;
+}
+
+/* "x,y,z": three finite numbers, not all zero. */
+static bool parse_vec3(const char *s, double v[3])
+{
+    for (int k = 0; k < 3; k++) {
+        char *end;
+        v[k] = strtod(s, &end);
+        if (end == s || !isfinite(v[k]) || *end != (k < 2 ? ',' : '\0'))
+            return false;
+        s = end + (k < 2);
+    }
+    return v[0] != 0 || v[1] != 0 || v[2] != 0;
+}
+
 static bool parse_enum(const struct api_param *p, const char *s, int *out)
 {
     for (int i = 0; p->choices[i]; i++) {
@@ -234,6 +267,12 @@ bool api_param_parse_text(int id, const char *text, struct api_value *v, struct 
     case API_T_NUMBER:
         ok = parse_number(p, text, &x.num);
         break;
+    case API_T_INT:
+        ok = parse_int(p, text, &x.num);
+        break;
+    case API_T_VEC3:
+        ok = parse_vec3(text, x.vec);
+        break;
     case API_T_BOOL:
         ok = parse_bool(text, &x.flag);
         break;
@@ -270,6 +309,20 @@ static bool json_ints(const cJSON *j, int n, int *out)
     return true;
 }
 
+/* [x, y, z]: three finite numbers, not all zero. */
+static bool json_vec3(const cJSON *j, double v[3])
+{
+    if (!cJSON_IsArray(j) || cJSON_GetArraySize(j) != 3)
+        return false;
+    const cJSON *e = j->child;
+    for (int k = 0; k < 3; k++, e = e->next) {
+        if (!cJSON_IsNumber(e) || !isfinite(e->valuedouble))
+            return false;
+        v[k] = e->valuedouble;
+    }
+    return v[0] != 0 || v[1] != 0 || v[2] != 0;
+}
+
 /* The JSON forms of the typed rows: a string for ENUM, text forms accepted
  * for GRID and IDS4, native numbers, booleans and arrays otherwise. */
 static bool parse_json_typed(const struct api_param *p, const cJSON *j, struct api_value *x)
@@ -280,6 +333,13 @@ static bool parse_json_typed(const struct api_param *p, const cJSON *j, struct a
     case API_T_NUMBER:
         x->num = cJSON_IsNumber(j) ? j->valuedouble : NAN;
         return in_bounds(p, x->num);
+    case API_T_INT:
+        x->num = cJSON_IsNumber(j) ? j->valuedouble : NAN;
+        return in_bounds(p, x->num) && x->num == floor(x->num);
+    case API_T_VEC3:
+        if (cJSON_IsString(j))
+            return parse_vec3(j->valuestring, x->vec);
+        return json_vec3(j, x->vec);
     case API_T_BOOL:
         x->flag = cJSON_IsTrue(j);
         return cJSON_IsBool(j);

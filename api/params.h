@@ -32,6 +32,8 @@ enum {
 enum api_param_type {
     API_T_ENUM,    /* one of .choices; JSON: a string */
     API_T_NUMBER,  /* a finite double within the bounds; JSON: a number */
+    API_T_INT,     /* an integer within the bounds; JSON: a number */
+    API_T_VEC3,    /* three finite numbers "x,y,z", not all zero; JSON: [x, y, z] or text */
     API_T_BOOL,    /* 1, true, 0, false (empty text = true); JSON: true/false */
     API_T_GRID,    /* RxC, R and C >= .lo; JSON: [R, C] or "RxC" */
     API_T_IDS4,    /* four non-negative ids "a,b,c,d"; JSON: [a, b, c, d] or text */
@@ -43,6 +45,7 @@ enum api_param_type {
 
 struct api_param {
     const char *name;
+    const char *alias; /* a second name the HTTP forms accept, or NULL */
     enum api_param_type type;
     unsigned where;             /* API_IN_* */
     double lo, hi;              /* API_T_NUMBER, API_T_GRID: bounds */
@@ -65,16 +68,18 @@ extern const struct api_param api_params[API_P_COUNT];
 /* A parsed value. Text is owned (freed by api_values_free). */
 struct api_value {
     bool set;
-    double num; /* NUMBER */
-    int index;  /* ENUM: position in choices */
-    bool flag;  /* BOOL */
-    int ids[4]; /* GRID: ids[0] x ids[1]; IDS4 */
-    char *text; /* TEXT, and the raw text of data parameters */
-    size_t len; /* of text */
+    double num;    /* NUMBER */
+    int index;     /* ENUM: position in choices */
+    bool flag;     /* BOOL */
+    int ids[4];    /* GRID: ids[0] x ids[1]; IDS4 */
+    double vec[3]; /* VEC3 */
+    char *text;    /* TEXT, and the raw text of data parameters */
+    size_t len;    /* of text */
 };
 
-/* The row named name that interface `where` accepts, or -1. The CLI's
- * dashed spelling is accepted everywhere but in JSON members. */
+/* The row named name (or its alias, on the HTTP forms) that interface
+ * `where` accepts, or -1. The CLI's dashed spelling is accepted everywhere
+ * but in JSON members. */
 int api_param_find(const char *name, size_t len, unsigned where);
 
 /* Parses text as row id's type into *v (v unchanged on failure); the error

@@ -6,6 +6,7 @@
 #include "api/params.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #define HELP_INDENT 22
@@ -63,7 +64,7 @@ void api_params_cli_help(struct api_buf *out)
         struct api_buf line;
         api_buf_init(&line);
         api_buf_puts(&line, p->help);
-        if (p->type == API_T_NUMBER) {
+        if (p->type == API_T_NUMBER || p->type == API_T_INT) {
             api_buf_puts(&line, "; ");
             api_param_describe(id, &line);
         }
@@ -92,6 +93,12 @@ static void number_bounds(struct api_buf *b, const struct api_param *p, const ch
 static void text_schema(struct api_buf *b, const struct api_param *p)
 {
     switch (p->type) {
+    case API_T_INT:
+        api_buf_puts(b, "\"type\":\"string\",\"pattern\":\"^[0-9]+$\"");
+        break;
+    case API_T_VEC3:
+        api_buf_puts(b, "\"type\":\"string\",\"pattern\":\"^[^,]+,[^,]+,[^,]+$\"");
+        break;
     case API_T_NUMBER:
         api_buf_puts(b, "\"type\":\"string\",\"pattern\":\"^[-+0-9.eE]+$\"");
         break;
@@ -115,6 +122,13 @@ static void json_schema(struct api_buf *b, const struct api_param *p)
     switch (p->type) {
     case API_T_NUMBER:
         number_bounds(b, p, "number");
+        break;
+    case API_T_INT:
+        number_bounds(b, p, "integer");
+        break;
+    case API_T_VEC3:
+        api_buf_puts(b, "\"oneOf\":[{\"$ref\":\"#/components/schemas/Vec3\"},"
+                        "{\"type\":\"string\",\"pattern\":\"^[^,]+,[^,]+,[^,]+$\"}]");
         break;
     case API_T_BOOL:
         api_buf_puts(b, "\"type\":\"boolean\"");
@@ -173,19 +187,32 @@ void api_param_schema_json(int id, unsigned where, struct api_buf *out)
     api_buf_puts(out, "}");
 }
 
+static void query_parameter(struct api_buf *out, int id, const char *name, bool first)
+{
+    api_buf_puts(out, first ? "{\"name\":" : ",{\"name\":");
+    api_buf_json_string(out, name);
+    api_buf_puts(out, ",\"in\":\"query\",\"required\":false,\"description\":");
+    if (name == api_params[id].name) {
+        api_buf_json_string(out, api_params[id].help);
+    } else {
+        char same[96];
+        snprintf(same, sizeof same, "the same as %s", api_params[id].name);
+        api_buf_json_string(out, same);
+    }
+    api_buf_puts(out, ",\"schema\":");
+    api_param_schema_json(id, API_IN_QUERY, out);
+    api_buf_puts(out, "}");
+}
+
 void api_params_query_parameters(struct api_buf *out)
 {
     api_buf_puts(out, "[");
     for (int id = 0, k = 0; id < API_P_COUNT; id++) {
         if (!(api_params[id].where & API_IN_QUERY))
             continue;
-        api_buf_puts(out, k++ ? ",{\"name\":" : "{\"name\":");
-        api_buf_json_string(out, api_params[id].name);
-        api_buf_puts(out, ",\"in\":\"query\",\"required\":false,\"description\":");
-        api_buf_json_string(out, api_params[id].help);
-        api_buf_puts(out, ",\"schema\":");
-        api_param_schema_json(id, API_IN_QUERY, out);
-        api_buf_puts(out, "}");
+        query_parameter(out, id, api_params[id].name, k++ == 0);
+        if (api_params[id].alias)
+            query_parameter(out, id, api_params[id].alias, false);
     }
     api_buf_puts(out, "]");
 }

@@ -14,9 +14,12 @@
 
 #include "api/picture_internal.h"
 
-static const char *const kind_names[API_PICTURE_KIND_COUNT] = {"uv", "grid", "texture", "field"};
-static const char *const color_names[API_PICTURE_COLOR_COUNT] = {"auto", "beta", "stretch", "area",
-                                                                 "none"};
+const char *const api_picture_kind_names[API_PICTURE_KIND_COUNT + 1] = {"uv", "grid", "texture",
+                                                                        "field", NULL};
+const char *const api_picture_color_names[API_PICTURE_COLOR_COUNT + 1] = {"auto", "beta", "stretch",
+                                                                          "area", "none", NULL};
+#define kind_names  api_picture_kind_names
+#define color_names api_picture_color_names
 static const char *const mimes[API_PICTURE_FORMAT_COUNT] = {"image/svg+xml", "image/png"};
 
 void api_picture_options_init(struct api_picture_options *o)

@@ -126,7 +126,10 @@ void api_picture_input_from_result(struct api_picture_input *in, const struct ap
                                    const struct ap_result *res, const double *directions);
 
 /* Names as the CLI and the query string spell them: "uv", "grid", "texture",
- * "field"; "svg", "png"; "auto", "beta", "stretch", "area", "none". */
+ * "field"; "svg", "png"; "auto", "beta", "stretch", "area", "none". The two
+ * tables, NULL-terminated, in enum order (the parameter table's choices). */
+extern const char *const api_picture_kind_names[API_PICTURE_KIND_COUNT + 1];
+extern const char *const api_picture_color_names[API_PICTURE_COLOR_COUNT + 1];
 const char *api_picture_kind_name(enum api_picture_kind k);
 bool api_picture_kind_from_name(const char *name, enum api_picture_kind *out);
 const char *api_picture_color_name(enum api_picture_color c);

@@ -283,7 +283,7 @@ static void test_406_unacceptable(void)
                          .content_type = "model/obj",
                          .body = tiny,
                          .len = tiny_len,
-                         .accept = "image/png"};
+                         .accept = "text/html"};
     http_do(&D, &q, &r);
     check_problem(&r, 406, "not_acceptable");
     http_resp_free(&r);

@@ -27,6 +27,10 @@ static void test_output_negotiation(void)
         {2, NULL, "mesh"},
         {3, "model/obj", "grid"},
         {3, "application/json", NULL},
+        {-1, "image/png", "picture"},
+        {-1, "image/svg+xml, application/json", "picture"},
+        {4, "image/*", "picture"},
+        {4, "application/json", NULL},
     };
     for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
         struct api_error e;
@@ -41,20 +45,31 @@ static void test_output_negotiation(void)
     }
 }
 
-/* A row that needs the grid refuses a request without one. */
-static void test_grid_required(void)
+/* A row refuses, before the solve, what it cannot answer: the grid row and
+ * picture=grid without a grid, picture=field without a field. */
+static void test_checks(void)
 {
     struct api_request r;
     struct api_error e;
-    api_request_init(&r);
+    int grid = -1, svg = -1;
     for (int f = 0; f < api_output_format_count; f++) {
-        bool ok = api_output_check(f, &r, &e);
-        CHECK(ok == !api_output_formats[f].needs_grid, "%s: %d", api_output_formats[f].what, ok);
-        CHECK(ok || e.code == API_CODE_BAD_PARAMETER, "%s: code", api_output_formats[f].what);
+        if (!strcmp(api_output_formats[f].what, "grid"))
+            grid = f;
+        if (!strcmp(api_output_formats[f].media_type, "image/svg+xml"))
+            svg = f;
     }
+    CHECK(grid >= 0 && svg >= 0, "grid and svg rows");
+    api_request_init(&r);
+    CHECK(!api_output_check(grid, &r, &e) && e.code == API_CODE_BAD_PARAMETER, "grid, no grid");
+    CHECK(api_output_check(svg, &r, &e), "picture=uv needs nothing");
+    CHECK(api_request_set_param(&r, "picture", "grid", API_IN_QUERY, &e), "picture=grid");
+    CHECK(!api_output_check(svg, &r, &e), "picture=grid, no grid");
     CHECK(api_request_set_param(&r, "grid", "4x4", API_IN_QUERY, &e), "grid");
-    for (int f = 0; f < api_output_format_count; f++)
-        CHECK(api_output_check(f, &r, &e), "%s with a grid", api_output_formats[f].what);
+    CHECK(api_output_check(grid, &r, &e) && api_output_check(svg, &r, &e), "with a grid");
+    CHECK(api_request_set_param(&r, "picture", "field", API_IN_QUERY, &e), "picture=field");
+    CHECK(!api_output_check(svg, &r, &e), "picture=field, no field");
+    CHECK(api_request_set_param(&r, "directions", "1 0 0\n", API_IN_FORM, &e), "directions");
+    CHECK(api_output_check(svg, &r, &e), "picture=field with directions");
     api_request_free(&r);
 }
 
@@ -63,7 +78,7 @@ static void test_every_row_renders(void)
 {
     static const char body[] = "{\"mesh\": {\"vertices\": [[0,0,0],[1,0,0],[1,1,0],[0,1,0],"
                                "[0.5,0.5,0.2]], \"faces\": [[0,1,4],[1,2,4],[2,3,4],[3,0,4]]},"
-                               " \"grid\": [3, 3]}";
+                               " \"grid\": [3, 3], \"picture_size\": 64}";
     struct api_request r;
     struct api_solution s;
     struct api_error e;
@@ -88,7 +103,7 @@ int main(int argc, char **argv)
 {
     static const struct test_case cases[] = {
         {"output negotiation: ?output= and Accept", test_output_negotiation},
-        {"a grid row needs the grid parameter", test_grid_required},
+        {"rows refuse before the solve what they cannot answer", test_checks},
         {"every row renders, with a media type and a CLI option", test_every_row_renders},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));

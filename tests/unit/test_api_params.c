@@ -73,10 +73,11 @@ static void test_openapi_pieces(void)
     cJSON *q = parse_buf(&b);
     CHECK(cJSON_IsArray(q), "query parameters are a JSON array");
     int nquery = 0;
-    for (int id = 0; id < API_P_COUNT; id++)
-        nquery += (api_params[id].where & API_IN_QUERY) != 0;
-    CHECK(cJSON_GetArraySize(q) == nquery, "%d query parameters, %d rows", cJSON_GetArraySize(q),
-          nquery);
+    for (int id = 0; id < API_P_COUNT; id++) /* a row, and its alias */
+        if (api_params[id].where & API_IN_QUERY)
+            nquery += api_params[id].alias ? 2 : 1;
+    CHECK(cJSON_GetArraySize(q) == nquery, "%d query parameters, %d rows and aliases",
+          cJSON_GetArraySize(q), nquery);
     const cJSON *p;
     cJSON_ArrayForEach(p, q)
     {
