@@ -16,7 +16,7 @@ WARN      = -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wfo
 ALLCFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) $(SAN) -MMD -MP
 CPPFLAGS += -I. -I/usr/include/suitesparse
 
-CORE_LIBS   = -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm
+CORE_LIBS   = -lcholmod -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm
 API_LIBS    = -lcjson
 SERVER_LIBS = -lmicrohttpd -lpthread
 TEST_LIBS   = -lcurl -lpthread

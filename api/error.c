@@ -46,6 +46,9 @@ static const struct entry core_table[AP_STATUS_COUNT] = {
     [AP_ESOLVE] = {422, "solver_failed", NULL},
     [AP_ELIMIT] = {413, NULL, NULL},
     [AP_EGENUS] = {422, NULL, NULL},
+    [AP_EFIELD_EMPTY] = {422, NULL, NULL},
+    [AP_EFIELD_ZERO] = {422, NULL, NULL},
+    [AP_EFIELD_RANGE] = {422, NULL, NULL},
 };
 
 static const struct entry api_table[API_CODE_COUNT] = {

@@ -41,6 +41,9 @@ enum ap_status {
     AP_ESOLVE = 18,             /* the sparse solver failed or the system is singular */
     AP_ELIMIT = 19,             /* over a configured size limit */
     AP_EGENUS = 20,             /* one boundary loop, but handles: not a disk */
+    AP_EFIELD_EMPTY = 21,       /* field smoothing: no face carries a constraint */
+    AP_EFIELD_ZERO = 22,        /* field: every constraint (or guidance) is zero */
+    AP_EFIELD_RANGE = 23,       /* field: a constraint names a face out of range */
     AP_STATUS_COUNT
 };
 

@@ -33,6 +33,11 @@ static const struct {
     [AP_ESOLVE] = {"solver_failed", "the sparse linear solve failed"},
     [AP_ELIMIT] = {"limit_exceeded", "the input is over a configured limit"},
     [AP_EGENUS] = {"not_a_disk", "the patch has handles: it is not a topological disk"},
+    [AP_EFIELD_EMPTY] = {"field_no_constraint", "the direction field to smooth constrains no face"},
+    [AP_EFIELD_ZERO] = {"field_all_zero",
+                        "every constraint of the direction field is the zero vector"},
+    [AP_EFIELD_RANGE] = {"field_face_out_of_range",
+                         "a direction constraint names a face that does not exist"},
 };
 
 const char *ap_status_code(enum ap_status st)

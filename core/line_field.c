@@ -1,0 +1,131 @@
+/*
+ * line_field.c -- power-field representation, smoothness energy and the
+ * constrained quadratic minimiser of the face-based line field.
+ *
+ * [KCPS13] F. Knöppel, K. Crane, U. Pinkall, P. Schröder, "Globally optimal
+ *          direction fields", SIGGRAPH 2013: a unit n-direction field as its
+ *          n-th power ψ = u^n (here n = 2), the smoothness energy
+ *          E(ψ) = Σ_ij w_ij |ψ_i - r_ij ψ_j|² (the quadratic form of the
+ *          connection Laplacian), and alignment to given data as one linear
+ *          system instead of an eigenproblem. Their discretisation lives on
+ *          vertices with cotangent weights; this is the face-based (dual)
+ *          variant: unknowns on faces, transport across interior edges
+ *          (face_graph.c), two-point flux weights.
+ *
+ * z, x       ψ: the 2-power per face, complex in the face's frame
+ * r_e        r_ij: transport of 2-powers across edge e = (a, b), x_a ≈ r_e x_b
+ * w_e        w_ij (face_graph.c)
+ * mu_f, d_f  the data term of soft constraints (weight, target)
+ * H          the Hermitian matrix of the normal equations ∂/∂x̄_f = 0
+ */
+#include "core/line_field.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+#include "core/hermitian_solve.h"
+
+double complex ap_line_power(const struct ap_face_graph *g, int f, const double h[3], double *len)
+{
+    double complex c = ap_face_tangent(g, f, h);
+    double t = cabs(c), full = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+    if (t == 0.0 || t <= AP_LINE_NULL_RELATIVE * full) {
+        *len = 0.0;
+        return 0.0;
+    }
+    *len = t;
+    c /= t;
+    return c * c;
+}
+
+double ap_line_energy(const struct ap_face_graph *g, const double complex *z,
+                      const unsigned char *has)
+{
+    double sum = 0.0, wsum = 0.0;
+    for (int e = 0; e < g->ne; e++) {
+        int a = g->edge_face[2 * e], b = g->edge_face[2 * e + 1];
+        if (has && (!has[a] || !has[b]))
+            continue;
+        double complex r = g->rot[e] * g->rot[e];
+        double complex jump = z[a] - r * z[b];
+        sum += g->weight[e] * (creal(jump) * creal(jump) + cimag(jump) * cimag(jump));
+        wsum += g->weight[e];
+    }
+    return wsum > 0.0 ? sum / wsum : NAN;
+}
+
+struct triplets {
+    size_t n;
+    int *row, *col;
+    double complex *val, *rhs;
+};
+
+/* H and its right-hand side over the free faces, numbered by idx. */
+static void assemble(const struct ap_section_problem *p, const int *idx, struct triplets *t)
+{
+    const struct ap_face_graph *g = p->g;
+    size_t k = 0;
+    for (int f = 0; f < g->nf; f++) {
+        if (idx[f] < 0)
+            continue;
+        double diag = p->mu ? p->mu[f] : 0.0;
+        double complex b = diag * p->d[f];
+        for (int j = g->adj_start[f]; j < g->adj_start[f + 1]; j++) {
+            int e = g->adj_edge[j], o = ap_face_graph_other(g, e, f);
+            diag += g->weight[e];
+            if (idx[o] < 0)
+                b += g->weight[e] * (p->transport ? ap_line_transport(g, e, f) : 1.0) * p->d[o];
+        }
+        t->row[k] = t->col[k] = idx[f];
+        t->val[k++] = diag;
+        t->rhs[idx[f]] = b;
+    }
+    for (int e = 0; e < g->ne; e++) {
+        int a = g->edge_face[2 * e], b = g->edge_face[2 * e + 1];
+        if (idx[a] < 0 || idx[b] < 0)
+            continue;
+        int hi = idx[a] > idx[b] ? a : b, lo = hi == a ? b : a;
+        t->row[k] = idx[hi];
+        t->col[k] = idx[lo];
+        t->val[k++] = -g->weight[e] * (p->transport ? ap_line_transport(g, e, hi) : 1.0);
+    }
+    t->n = k;
+}
+
+enum ap_status ap_section_minimize(const struct ap_section_problem *p, double complex *x,
+                                   struct ap_error *err)
+{
+    const struct ap_face_graph *g = p->g;
+    enum ap_status st = AP_OK;
+    int *idx = malloc(sizeof(int) * ((size_t)g->nf + 1));
+    if (!idx)
+        return ap_error_set(err, AP_ENOMEM, -1, "out of memory smoothing the field");
+    int n = 0;
+    for (int f = 0; f < g->nf; f++)
+        idx[f] = p->fixed && p->fixed[f] ? -1 : n++;
+    size_t cap = (size_t)n + (size_t)g->ne + 1;
+    struct triplets t = {0};
+    t.row = malloc(sizeof(int) * cap);
+    t.col = malloc(sizeof(int) * cap);
+    t.val = malloc(sizeof(double complex) * cap);
+    t.rhs = malloc(sizeof(double complex) * ((size_t)n + 1));
+    double complex *sol = malloc(sizeof(double complex) * ((size_t)n + 1));
+    if (!t.row || !t.col || !t.val || !t.rhs || !sol) {
+        st = ap_error_set(err, AP_ENOMEM, -1, "out of memory smoothing the field");
+        goto cleanup_system;
+    }
+    assemble(p, idx, &t);
+    st = ap_hermitian_solve(n, t.n, t.row, t.col, t.val, !p->transport, t.rhs, sol, err);
+    if (st != AP_OK)
+        goto cleanup_system;
+    for (int f = 0; f < g->nf; f++)
+        x[f] = idx[f] < 0 ? p->d[f] : sol[idx[f]];
+cleanup_system:
+    free(sol);
+    free(t.rhs);
+    free(t.val);
+    free(t.col);
+    free(t.row);
+    free(idx);
+    return st;
+}
