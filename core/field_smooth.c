@@ -82,48 +82,6 @@ static enum ap_status read_field(const struct ap_face_graph *g, const double *h,
     return AP_OK;
 }
 
-/* Unit square roots of z/|z|, signed as the header comment says; dir[f] is
- * the tangent direction on face f. */
-static enum ap_status orient(const struct ap_face_graph *g, const double complex *z,
-                             const double *h_in, const unsigned char *has, double complex *dir,
-                             struct ap_error *err)
-{
-    int *queue = malloc(sizeof(int) * ((size_t)g->nf + 1));
-    unsigned char *done = calloc((size_t)g->nf + 1, 1);
-    if (!queue || !done) {
-        free(queue);
-        free(done);
-        return ap_error_set(err, AP_ENOMEM, -1, "out of memory orienting the field");
-    }
-    int head = 0, tail = 0;
-    for (int f = 0; f < g->nf; f++) {
-        double a = cabs(z[f]);
-        dir[f] = a > 0.0 ? csqrt(z[f] / a) : 1.0; /* an exact zero: any direction */
-        if (has[f]) {
-            if (creal(conj(dir[f]) * ap_face_tangent(g, f, h_in + 3 * f)) < 0.0)
-                dir[f] = -dir[f];
-            done[f] = 1;
-            queue[tail++] = f;
-        }
-    }
-    while (head < tail) {
-        int f = queue[head++];
-        for (int j = g->adj_start[f]; j < g->adj_start[f + 1]; j++) {
-            int e = g->adj_edge[j], o = ap_face_graph_other(g, e, f);
-            if (done[o])
-                continue;
-            double complex carried = ap_face_graph_rot(g, e, o) * dir[f];
-            if (creal(conj(carried) * dir[o]) < 0.0)
-                dir[o] = -dir[o];
-            done[o] = 1;
-            queue[tail++] = o;
-        }
-    }
-    free(queue);
-    free(done);
-    return AP_OK;
-}
-
 struct smooth_work {
     double complex *z, *x, *d, *dir;
     double *len, *mu;
@@ -255,7 +213,7 @@ enum ap_status ap_field_smooth(const struct ap_mesh *m, const double *h_in,
     if ((st = solve_both(&g, given, hard, soft_weight * g.mean_weight, &w, err)) != AP_OK)
         goto cleanup_graph;
     r.energy_after = ap_line_energy(&g, w.x, NULL);
-    if ((st = orient(&g, w.x, h_in, w.has, w.dir, err)) != AP_OK)
+    if ((st = ap_line_directions(&g, w.x, h_in, w.has, w.dir, err)) != AP_OK)
         goto cleanup_graph;
     for (int f = 0; f < m->nf; f++) /* the faces h_out gives a direction */
         w.fixed[f] = w.len[f] > 0.0;

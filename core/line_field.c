@@ -129,3 +129,43 @@ cleanup_system:
     free(idx);
     return st;
 }
+
+enum ap_status ap_line_directions(const struct ap_face_graph *g, const double complex *z,
+                                  const double *ref, const unsigned char *seed, double complex *dir,
+                                  struct ap_error *err)
+{
+    int *queue = malloc(sizeof(int) * ((size_t)g->nf + 1));
+    unsigned char *done = calloc((size_t)g->nf + 1, 1);
+    if (!queue || !done) {
+        free(queue);
+        free(done);
+        return ap_error_set(err, AP_ENOMEM, -1, "out of memory orienting the field");
+    }
+    int head = 0, tail = 0;
+    for (int f = 0; f < g->nf; f++) {
+        double a = cabs(z[f]);
+        dir[f] = a > 0.0 ? csqrt(z[f] / a) : 1.0; /* an exact zero: any direction */
+        if (seed ? seed[f] : f == 0) {
+            if (ref && creal(conj(dir[f]) * ap_face_tangent(g, f, ref + 3 * f)) < 0.0)
+                dir[f] = -dir[f];
+            done[f] = 1;
+            queue[tail++] = f;
+        }
+    }
+    while (head < tail) {
+        int f = queue[head++];
+        for (int j = g->adj_start[f]; j < g->adj_start[f + 1]; j++) {
+            int e = g->adj_edge[j], o = ap_face_graph_other(g, e, f);
+            if (done[o])
+                continue;
+            double complex carried = ap_face_graph_rot(g, e, o) * dir[f];
+            if (creal(conj(carried) * dir[o]) < 0.0)
+                dir[o] = -dir[o];
+            done[o] = 1;
+            queue[tail++] = o;
+        }
+    }
+    free(queue);
+    free(done);
+    return AP_OK;
+}

@@ -46,4 +46,12 @@ struct ap_section_problem {
 enum ap_status ap_section_minimize(const struct ap_section_problem *p, double complex *x,
                                    struct ap_error *err);
 
+/* The line field z as unit tangent directions dir (complex, in each face's
+ * frame): a square root of z/|z| per face, with a sign picked breadth-first
+ * from the seed faces (seed NULL: face 0), each seed matching ref's vector
+ * on it (ref NULL: any sign) and every other face its transported parent. */
+enum ap_status ap_line_directions(const struct ap_face_graph *g, const double complex *z,
+                                  const double *ref, const unsigned char *seed, double complex *dir,
+                                  struct ap_error *err);
+
 #endif
