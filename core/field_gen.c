@@ -44,35 +44,6 @@
 /* Width of the feature field's length ramp, in mean edge lengths. */
 #define FEATURE_RAMP_EDGES 2.0
 
-static const char *const kind_names[AP_FIELD_KIND_COUNT] = {
-    [AP_FIELD_CONSTANT] = "constant",           [AP_FIELD_RADIAL_POINT] = "radial",
-    [AP_FIELD_RADIAL_VERTEX] = "radial-vertex", [AP_FIELD_CURVATURE_MIN] = "curvature-min",
-    [AP_FIELD_CURVATURE_MAX] = "curvature-max", [AP_FIELD_FEATURE] = "feature",
-};
-
-const char *ap_field_kind_name(enum ap_field_kind k)
-{
-    return (int)k >= 0 && k < AP_FIELD_KIND_COUNT ? kind_names[k] : "unknown";
-}
-
-bool ap_field_kind_from_name(const char *name, enum ap_field_kind *out)
-{
-    for (int k = 0; k < AP_FIELD_KIND_COUNT; k++) {
-        if (name && strcmp(name, kind_names[k]) == 0) {
-            *out = (enum ap_field_kind)k;
-            return true;
-        }
-    }
-    return false;
-}
-
-void ap_field_spec_init(struct ap_field_spec *s, enum ap_field_kind kind)
-{
-    memset(s, 0, sizeof *s);
-    s->kind = kind;
-    s->quantile = AP_FIELD_FEATURE_QUANTILE;
-}
-
 static void face_centroid(const struct ap_mesh *m, int f, double c[3])
 {
     for (int k = 0; k < 3; k++)
@@ -290,7 +261,7 @@ static enum ap_status check_spec(const struct ap_mesh *m, const struct ap_field_
     bool uses_point = s->kind == AP_FIELD_CONSTANT || s->kind == AP_FIELD_RADIAL_POINT;
     if (uses_point && !(isfinite(s->point[0]) && isfinite(s->point[1]) && isfinite(s->point[2])))
         return ap_error_set(err, AP_EINVAL, -1, "%s: the point (%g, %g, %g) is not finite",
-                            kind_names[s->kind], s->point[0], s->point[1], s->point[2]);
+                            ap_field_kind_name(s->kind), s->point[0], s->point[1], s->point[2]);
     if (s->kind == AP_FIELD_CONSTANT && s->point[0] == 0.0 && s->point[1] == 0.0 &&
         s->point[2] == 0.0)
         return ap_error_set(err, AP_EINVAL, -1, "constant: the vector is zero");

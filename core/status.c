@@ -1,7 +1,9 @@
 /*
- * status.c -- names of statuses and schemes, the error setter, defaults.
+ * status.c -- names of statuses, schemes and field generators, the error
+ * setter, defaults.
  */
 #include "core/ap.h"
+#include "core/field.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -101,4 +103,33 @@ void ap_options_init(struct ap_options *o)
     o->scheme = AP_SCHEME_CLAMPED;
     o->beta = 0.0;
     o->clamp_factor = AP_DEFAULT_CLAMP_FACTOR;
+}
+
+static const char *const kind_names[AP_FIELD_KIND_COUNT] = {
+    [AP_FIELD_CONSTANT] = "constant",           [AP_FIELD_RADIAL_POINT] = "radial",
+    [AP_FIELD_RADIAL_VERTEX] = "radial-vertex", [AP_FIELD_CURVATURE_MIN] = "curvature-min",
+    [AP_FIELD_CURVATURE_MAX] = "curvature-max", [AP_FIELD_FEATURE] = "feature",
+};
+
+const char *ap_field_kind_name(enum ap_field_kind k)
+{
+    return (int)k >= 0 && k < AP_FIELD_KIND_COUNT ? kind_names[k] : "unknown";
+}
+
+bool ap_field_kind_from_name(const char *name, enum ap_field_kind *out)
+{
+    for (int k = 0; k < AP_FIELD_KIND_COUNT; k++) {
+        if (name && strcmp(name, kind_names[k]) == 0) {
+            *out = (enum ap_field_kind)k;
+            return true;
+        }
+    }
+    return false;
+}
+
+void ap_field_spec_init(struct ap_field_spec *s, enum ap_field_kind kind)
+{
+    memset(s, 0, sizeof *s);
+    s->kind = kind;
+    s->quantile = AP_FIELD_FEATURE_QUANTILE;
 }
