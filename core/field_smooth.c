@@ -138,6 +138,17 @@ static enum ap_status solve_both(const struct ap_face_graph *g, const unsigned c
         if (a > 0.0)
             w->x[f] /= a;
     }
+    double lo = INFINITY, hi = 0.0;
+    for (int f = 0; f < g->nf; f++)
+        if (w->fixed[f]) {
+            lo = fmin(lo, w->len[f]);
+            hi = fmax(hi, w->len[f]);
+        }
+    if (hi - lo <= 1e-14 * hi) { /* the harmonic interpolant of a constant is that constant */
+        for (int f = 0; f < g->nf; f++)
+            w->len[f] = hi;
+        return AP_OK;
+    }
     p.transport = false;
     p.fixed = hard ? w->fixed : NULL;
     p.d = w->d;

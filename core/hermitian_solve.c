@@ -1,6 +1,8 @@
 /*
- * hermitian_solve.c -- sparse Cholesky of a Hermitian (or real symmetric)
- * positive-definite matrix with CHOLMOD (SuiteSparse), one right-hand side.
+ * hermitian_solve.c -- the solve of a Hermitian (or real symmetric)
+ * positive-definite system: CHOLMOD (SuiteSparse) sparse Cholesky up to
+ * direct_max unknowns, AMG-preconditioned CG above (hermitian_amg.c), and
+ * Cholesky again when CG does not converge.
  *
  * CHOLMOD's complex xtype stores re, im interleaved: the layout of C11's
  * double complex, so values are copied without conversion. Its Common is
@@ -14,6 +16,9 @@
 #include "core/hermitian_solve.h"
 
 #include <cholmod.h>
+#include <stdlib.h>
+
+#include "core/hermitian_amg.h"
 #include <math.h>
 #include <string.h>
 
@@ -33,22 +38,34 @@ static enum ap_status fail(cholmod_common *c, struct ap_error *err, const char *
     return ap_error_set(err, AP_ESOLVE, -1, "CHOLMOD failed (%s, status %d)", what, c->status);
 }
 
-static cholmod_sparse *assemble(int n, size_t nnz, const int *row, const int *col,
-                                const double complex *val, bool real, cholmod_common *c)
+/* The lower triangle of H as a CHOLMOD matrix (stype -1). */
+static cholmod_sparse *assemble(const struct ap_hermitian *H, bool real, cholmod_common *c)
 {
-    cholmod_triplet *T = cholmod_allocate_triplet((size_t)n, (size_t)n, nnz ? nnz : 1, -1,
+    size_t nnz = 0;
+    for (int i = 0; i < H->n; i++)
+        for (int k = H->ptr[i]; k < H->ptr[i + 1]; k++)
+            nnz += H->col[k] <= i;
+    cholmod_triplet *T = cholmod_allocate_triplet((size_t)H->n, (size_t)H->n, nnz ? nnz : 1, -1,
                                                   real ? CHOLMOD_REAL : CHOLMOD_COMPLEX, c);
     if (!T)
         return NULL;
     int *ti = T->i, *tj = T->j;
     double *tx = T->x;
-    memcpy(ti, row, sizeof(int) * nnz);
-    memcpy(tj, col, sizeof(int) * nnz);
-    if (real)
-        for (size_t k = 0; k < nnz; k++)
-            tx[k] = creal(val[k]);
-    else
-        memcpy(tx, val, sizeof(double complex) * nnz);
+    double complex *tz = T->x;
+    size_t k = 0;
+    for (int i = 0; i < H->n; i++) {
+        for (int q = H->ptr[i]; q < H->ptr[i + 1]; q++) {
+            if (H->col[q] > i)
+                continue;
+            ti[k] = i;
+            tj[k] = H->col[q];
+            if (real)
+                tx[k] = creal(H->val[q]);
+            else
+                tz[k] = H->val[q];
+            k++;
+        }
+    }
     T->nnz = nnz;
     cholmod_sparse *A = cholmod_triplet_to_sparse(T, nnz, c);
     cholmod_free_triplet(&T, c);
@@ -107,22 +124,35 @@ cleanup_factor:
     return st;
 }
 
-enum ap_status ap_hermitian_solve(int n, size_t nnz, const int *row, const int *col,
-                                  const double complex *val, bool real, const double complex *b,
-                                  double complex *x, struct ap_error *err)
+static enum ap_status cholesky(const struct ap_hermitian *H, bool real, const double complex *b,
+                               double complex *x, struct ap_error *err)
 {
-    if (n == 0)
-        return AP_OK;
     cholmod_common c;
     cholmod_start(&c);
     c.print = 0;
     enum ap_status st;
-    cholmod_sparse *A = assemble(n, nnz, row, col, val, real, &c);
+    cholmod_sparse *A = assemble(H, real, &c);
     if (!A)
         st = fail(&c, err, "assembly");
     else
-        st = solve_factored(n, real, b, x, A, &c, err);
+        st = solve_factored(H->n, real, b, x, A, &c, err);
     cholmod_free_sparse(&A, &c);
     cholmod_finish(&c);
     return st;
+}
+
+enum ap_status ap_hermitian_solve(const struct ap_hermitian *H, bool real, const double complex *b,
+                                  double complex *x, int direct_max, int *iterations,
+                                  struct ap_error *err)
+{
+    if (iterations)
+        *iterations = 0;
+    if (H->n == 0)
+        return AP_OK;
+    if (H->n > direct_max) {
+        enum ap_status st = ap_hermitian_amg_solve(H, b, x, iterations, err);
+        if (st != AP_ESOLVE) /* did not converge: the factorization decides */
+            return st;
+    }
+    return cholesky(H, real, b, x, err);
 }

@@ -1,6 +1,8 @@
 /*
  * hermitian_solve.h -- one sparse Hermitian positive-definite solve H x = b
- * (or a real symmetric positive-definite one), by sparse Cholesky.
+ * (real symmetric when the caller says so): sparse Cholesky (CHOLMOD) for
+ * small systems, conjugate gradients preconditioned by algebraic multigrid
+ * (hermitian_amg.h) for large ones, Cholesky again if that does not converge.
  */
 #ifndef AP_HERMITIAN_SOLVE_H
 #define AP_HERMITIAN_SOLVE_H
@@ -11,17 +13,31 @@
 
 #include "ap.h"
 
-/* H is n x n, given as nnz triplets (row[k], col[k], val[k]) of its lower
- * triangle (row >= col; duplicates are summed). real: the imaginary parts of
- * val and b are ignored and a real system is solved (x gets zero imaginary
- * parts). Writes x (n values) on success. A matrix that is not numerically
- * positive definite, or a non-finite solution, is AP_ESOLVE with detail;
- * the solver running out of memory is AP_ENOMEM. */
-enum ap_status ap_hermitian_solve(int n, size_t nnz, const int *row, const int *col,
-                                  const double complex *val, bool real, const double complex *b,
-                                  double complex *x, struct ap_error *err);
+/* A square sparse matrix in compressed rows, both triangles stored, each
+ * row's diagonal entry present. Borrowed by the solvers. */
+struct ap_hermitian {
+    int n;
+    const int *ptr; /* n + 1 */
+    const int *col; /* ptr[n] */
+    const double complex *val;
+};
 
-/* The solver's name, e.g. "CHOLMOD 3.0.14". Static string. */
+/* Systems of at most this many unknowns go to CHOLMOD directly. */
+#define AP_HERMITIAN_DIRECT_MAX 20000
+
+/* Solves H x = b, writing x (n values) on success; on entry x holds the
+ * initial guess of the iterative solver (ignored by the direct one). real: H and b are real
+ * (imaginary parts ignored) and x gets zero imaginary parts. direct_max:
+ * systems up to this size are factorized (AP_HERMITIAN_DIRECT_MAX unless a
+ * test asks otherwise). A matrix that is not numerically positive definite,
+ * or a non-finite solution, is AP_ESOLVE with detail; the solver running out
+ * of memory is AP_ENOMEM. *iterations (may be NULL) gets the conjugate
+ * gradient iterations, 0 for a direct solve. */
+enum ap_status ap_hermitian_solve(const struct ap_hermitian *H, bool real, const double complex *b,
+                                  double complex *x, int direct_max, int *iterations,
+                                  struct ap_error *err);
+
+/* CHOLMOD's name and version, e.g. "CHOLMOD 3.0.14". Static string. */
 const char *ap_hermitian_solver_name(void);
 
 #endif

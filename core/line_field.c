@@ -22,6 +22,7 @@
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "core/hermitian_solve.h"
 
@@ -54,42 +55,40 @@ double ap_line_energy(const struct ap_face_graph *g, const double complex *z,
     return wsum > 0.0 ? sum / wsum : NAN;
 }
 
-struct triplets {
-    size_t n;
-    int *row, *col;
-    double complex *val, *rhs;
+struct system {
+    int *ptr, *col;
+    double complex *val, *rhs, *sol;
 };
 
-/* H and its right-hand side over the free faces, numbered by idx. */
-static void assemble(const struct ap_section_problem *p, const int *idx, struct triplets *t)
+/* H (compressed rows, diagonal first) and its right-hand side over the free
+ * faces, numbered by idx. */
+static void assemble(const struct ap_section_problem *p, const int *idx, struct system *s)
 {
     const struct ap_face_graph *g = p->g;
-    size_t k = 0;
+    int k = 0;
+    s->ptr[0] = 0;
     for (int f = 0; f < g->nf; f++) {
         if (idx[f] < 0)
             continue;
         double diag = p->mu ? p->mu[f] : 0.0;
         double complex b = diag * p->d[f];
+        int at = k++;
         for (int j = g->adj_start[f]; j < g->adj_start[f + 1]; j++) {
             int e = g->adj_edge[j], o = ap_face_graph_other(g, e, f);
+            double complex r = p->transport ? ap_line_transport(g, e, f) : 1.0;
             diag += g->weight[e];
-            if (idx[o] < 0)
-                b += g->weight[e] * (p->transport ? ap_line_transport(g, e, f) : 1.0) * p->d[o];
+            if (idx[o] < 0) {
+                b += g->weight[e] * r * p->d[o];
+            } else {
+                s->col[k] = idx[o];
+                s->val[k++] = -g->weight[e] * r;
+            }
         }
-        t->row[k] = t->col[k] = idx[f];
-        t->val[k++] = diag;
-        t->rhs[idx[f]] = b;
+        s->col[at] = idx[f];
+        s->val[at] = diag;
+        s->rhs[idx[f]] = b;
+        s->ptr[idx[f] + 1] = k;
     }
-    for (int e = 0; e < g->ne; e++) {
-        int a = g->edge_face[2 * e], b = g->edge_face[2 * e + 1];
-        if (idx[a] < 0 || idx[b] < 0)
-            continue;
-        int hi = idx[a] > idx[b] ? a : b, lo = hi == a ? b : a;
-        t->row[k] = idx[hi];
-        t->col[k] = idx[lo];
-        t->val[k++] = -g->weight[e] * (p->transport ? ap_line_transport(g, e, hi) : 1.0);
-    }
-    t->n = k;
 }
 
 enum ap_status ap_section_minimize(const struct ap_section_problem *p, double complex *x,
@@ -103,29 +102,34 @@ enum ap_status ap_section_minimize(const struct ap_section_problem *p, double co
     int n = 0;
     for (int f = 0; f < g->nf; f++)
         idx[f] = p->fixed && p->fixed[f] ? -1 : n++;
-    size_t cap = (size_t)n + (size_t)g->ne + 1;
-    struct triplets t = {0};
-    t.row = malloc(sizeof(int) * cap);
-    t.col = malloc(sizeof(int) * cap);
-    t.val = malloc(sizeof(double complex) * cap);
-    t.rhs = malloc(sizeof(double complex) * ((size_t)n + 1));
-    double complex *sol = malloc(sizeof(double complex) * ((size_t)n + 1));
-    if (!t.row || !t.col || !t.val || !t.rhs || !sol) {
+    size_t cap = (size_t)n + 2 * (size_t)g->ne + 1;
+    struct system s = {0};
+    s.ptr = malloc(sizeof(int) * ((size_t)n + 1));
+    s.col = malloc(sizeof(int) * cap);
+    s.val = malloc(sizeof(double complex) * cap);
+    s.rhs = malloc(sizeof(double complex) * ((size_t)n + 1));
+    s.sol = malloc(sizeof(double complex) * ((size_t)n + 1));
+    if (!s.ptr || !s.col || !s.val || !s.rhs || !s.sol) {
         st = ap_error_set(err, AP_ENOMEM, -1, "out of memory smoothing the field");
         goto cleanup_system;
     }
-    assemble(p, idx, &t);
-    st = ap_hermitian_solve(n, t.n, t.row, t.col, t.val, !p->transport, t.rhs, sol, err);
+    assemble(p, idx, &s);
+    /* CG starts from 0: the soft targets are no better a guess when λ is
+     * small (their residual ||L d|| exceeds ||b|| = λ||d||). */
+    memset(s.sol, 0, sizeof(double complex) * ((size_t)n + 1));
+    struct ap_hermitian H = {n, s.ptr, s.col, s.val};
+    int direct_max = p->direct_max > 0 ? p->direct_max : AP_HERMITIAN_DIRECT_MAX;
+    st = ap_hermitian_solve(&H, !p->transport, s.rhs, s.sol, direct_max, NULL, err);
     if (st != AP_OK)
         goto cleanup_system;
     for (int f = 0; f < g->nf; f++)
-        x[f] = idx[f] < 0 ? p->d[f] : sol[idx[f]];
+        x[f] = idx[f] < 0 ? p->d[f] : s.sol[idx[f]];
 cleanup_system:
-    free(sol);
-    free(t.rhs);
-    free(t.val);
-    free(t.col);
-    free(t.row);
+    free(s.sol);
+    free(s.rhs);
+    free(s.val);
+    free(s.col);
+    free(s.ptr);
     free(idx);
     return st;
 }

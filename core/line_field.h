@@ -42,6 +42,7 @@ struct ap_section_problem {
     const unsigned char *fixed; /* nf flags, or NULL: none fixed */
     const double *mu;           /* nf weights >= 0, or NULL: all 0 */
     const double complex *d;    /* nf values: fixed values and soft targets */
+    int direct_max;             /* Cholesky up to this many unknowns; 0: the default */
 };
 enum ap_status ap_section_minimize(const struct ap_section_problem *p, double complex *x,
                                    struct ap_error *err);
