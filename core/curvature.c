@@ -6,10 +6,14 @@
  *       triangle meshes", 3DPVT 2004: on a face with edges e_i and vertex
  *       normals n_i, II (e_i · u, e_i · v) = (Δn_i · u, Δn_i · v) for the
  *       three edges (Δn_i the difference of the normals at e_i's ends, in
- *       the same order), solved for the symmetric II in least squares.
+ *       the same order), solved for the symmetric II in least squares; then
+ *       the per-face tensors are averaged onto the vertices [R04 §3-4] (here
+ *       with face-area weights and by projection instead of R04's rotation
+ *       of coordinate frames, the same to first order in the normals'
+ *       angle), and each face takes the mean of its three vertices' tensors.
  * [TW98] G. Thürmer, C. Wüthrich, "Computing vertex normals from polygonal
  *        facets", JGT 3(1) 1998: vertex normals weighted by corner angles
- *        (our choice; R04 weighs by area, either is consistent).
+ *        (our choice of weights).
  *
  * u, v      the face frame e1, e2 (face_graph.h)
  * a, b, c   II = [[a, b], [b, c]] in (u, v)

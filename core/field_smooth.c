@@ -221,7 +221,8 @@ enum ap_status ap_field_smooth(const struct ap_mesh *m, const double *h_in,
             AP_OK)
         goto cleanup_graph;
     r.energy_before = ap_line_energy(&g, w.z, w.has);
-    if ((st = solve_both(&g, given, hard, soft_weight * g.mean_weight, &w, err)) != AP_OK)
+    if ((st = solve_both(&g, given, hard, hard ? 0.0 : soft_weight * g.mean_weight, &w, err)) !=
+        AP_OK)
         goto cleanup_graph;
     r.energy_after = ap_line_energy(&g, w.x, NULL);
     if ((st = ap_line_directions(&g, w.x, h_in, w.has, w.dir, err)) != AP_OK)

@@ -35,7 +35,7 @@
 #include <string.h>
 
 #define THETA      0.08
-#define COARSE_MAX 400
+#define COARSE_MAX 120
 #define MAX_LEVELS 20
 
 struct csr {
@@ -294,12 +294,12 @@ static bool smooth_prolongator(const struct csr *A, const double *d, const int *
 }
 
 /* Dense Cholesky A = L L^H of the coarsest level, row-major lower L. */
-static bool dense_cholesky(const struct csr *A, double complex **out)
+static enum ap_status dense_cholesky(const struct csr *A, double complex **out)
 {
     int n = A->n;
     double complex *L = calloc((size_t)n * (size_t)n + 1, sizeof(double complex));
     if (!L)
-        return false;
+        return AP_ENOMEM;
     for (int i = 0; i < n; i++)
         for (int k = A->ptr[i]; k < A->ptr[i + 1]; k++)
             if (A->col[k] <= i)
@@ -311,7 +311,7 @@ static bool dense_cholesky(const struct csr *A, double complex **out)
             s -= creal(Lj[k]) * creal(Lj[k]) + cimag(Lj[k]) * cimag(Lj[k]);
         if (!(s > 0.0)) {
             free(L);
-            return false;
+            return AP_ESOLVE;
         }
         Lj[j] = sqrt(s);
         for (int i = j + 1; i < n; i++) {
@@ -322,7 +322,7 @@ static bool dense_cholesky(const struct csr *A, double complex **out)
         }
     }
     *out = L;
-    return true;
+    return AP_OK;
 }
 
 static void amg_free(struct amg *h)
@@ -372,7 +372,9 @@ static bool coarsen(struct amg *h, int l, bool *stop)
     return ok;
 }
 
-static bool amg_setup(const struct ap_hermitian *H, struct amg *h)
+/* The hierarchy: AP_OK, AP_ENOMEM, or AP_ESOLVE when the coarsest matrix is
+ * not positive definite (so neither is H). */
+static enum ap_status amg_setup(const struct ap_hermitian *H, struct amg *h)
 {
     memset(h, 0, sizeof *h);
     struct level *L0 = &h->lev[0];
@@ -386,16 +388,18 @@ static bool amg_setup(const struct ap_hermitian *H, struct amg *h)
         L->x = malloc(sizeof(double complex) * n);
         L->b = malloc(sizeof(double complex) * n);
         if (!L->r || !L->x || !L->b)
-            return false;
+            return AP_ENOMEM;
         bool stop = true;
         if (L->A.n > COARSE_MAX && l + 1 < MAX_LEVELS && !coarsen(h, l, &stop))
-            return false;
+            return AP_ENOMEM;
         if (stop)
             break;
         l++;
     }
     struct csr *C = &h->lev[h->nlev - 1].A;
-    return C->n > COARSE_MAX || dense_cholesky(C, &h->chol);
+    if (C->n > COARSE_MAX)
+        return AP_OK;
+    return dense_cholesky(C, &h->chol);
 }
 
 /* One Gauss-Seidel sweep on A x = b, forward or backward. */
@@ -534,7 +538,12 @@ enum ap_status ap_hermitian_amg_solve(const struct ap_hermitian *H, const double
     double complex *r = malloc(sizeof(double complex) * n);
     double complex *p = malloc(sizeof(double complex) * n);
     double complex *w = malloc(sizeof(double complex) * n);
-    if (!amg_setup(H, &h) || !sol || !r || !p || !w) {
+    enum ap_status setup = amg_setup(H, &h);
+    if (setup == AP_ESOLVE) {
+        st = ap_error_set(err, AP_ESOLVE, -1, "the field system is not positive definite");
+        goto cleanup_amg;
+    }
+    if (setup != AP_OK || !sol || !r || !p || !w) {
         st = ap_error_set(err, AP_ENOMEM, -1, "out of memory in the multigrid solver (n = %d)",
                           H->n);
         goto cleanup_amg;

@@ -8,19 +8,26 @@
  * double complex, so values are copied without conversion. Its Common is
  * local to the call (no globals) and prints nothing (print = 0).
  *
- * Measured 2026-12-15 (a throwaway driver, face graph of a 100k-face bumpy
- * patch, 1 BLAS thread): complex Hermitian n = 100k took 0.62 s, the same
- * system as a real symmetric one of twice the size (2x2 blocks) 1.24 s, so
- * the complex form is solved as is.
+ * Measured 2026-12-15 on this 2-core machine (shared, load 2-12; a
+ * throwaway driver and tests/bench/bench_field.c; face graphs of bumpy
+ * patches, 1 BLAS thread):
+ *   - the complex Hermitian form beats the real symmetric one of twice the
+ *     size (2x2 blocks): 0.62 s vs 1.24 s at 100k faces;
+ *   - simplicial beats supernodal at these sizes (0.17 s vs 0.34 s, real,
+ *     100k), and a direct solve at 1M faces takes 10 s (real) or more, the
+ *     reason for the multigrid path;
+ *   - crossover: at 20k faces CHOLMOD (simplicial) 0.11 s hard / 0.23 s soft
+ *     vs multigrid 0.20 s / 0.26 s; at 100k multigrid wins 2-4x. Hence
+ *     AP_HERMITIAN_DIRECT_MAX = 20000.
  */
 #include "core/hermitian_solve.h"
 
 #include <cholmod.h>
+#include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "core/hermitian_amg.h"
-#include <math.h>
-#include <string.h>
 
 #define STR_(x) #x
 #define STR(x)  STR_(x)
@@ -72,6 +79,20 @@ static cholmod_sparse *assemble(const struct ap_hermitian *H, bool real, cholmod
     return A;
 }
 
+/* A simplicial LDL' factorization succeeds on indefinite matrices: positive
+ * definite means every pivot of D is positive. */
+static bool positive_pivots(const cholmod_factor *L, bool real)
+{
+    const int *p = L->p;
+    const double *x = L->x;
+    if (L->is_super || L->is_ll)
+        return true; /* LL' already refused non-positive pivots */
+    for (size_t j = 0; j < L->n; j++)
+        if (!((real ? x[p[j]] : x[2 * (size_t)p[j]]) > 0.0))
+            return false;
+    return true;
+}
+
 static enum ap_status solve_factored(int n, bool real, const double complex *b, double complex *x,
                                      cholmod_sparse *A, cholmod_common *c, struct ap_error *err)
 {
@@ -84,7 +105,7 @@ static enum ap_status solve_factored(int n, bool real, const double complex *b, 
         st = fail(c, err, "factorization");
         goto cleanup_factor;
     }
-    if (c->status == CHOLMOD_NOT_POSDEF) {
+    if (c->status == CHOLMOD_NOT_POSDEF || !positive_pivots(L, real)) {
         st = ap_error_set(err, AP_ESOLVE, -1,
                           "the field system is not positive definite (column %ld of %d)",
                           (long)L->minor, n);
@@ -130,6 +151,7 @@ static enum ap_status cholesky(const struct ap_hermitian *H, bool real, const do
     cholmod_common c;
     cholmod_start(&c);
     c.print = 0;
+    c.supernodal = CHOLMOD_SIMPLICIAL; /* measured faster at these sizes (header) */
     enum ap_status st;
     cholmod_sparse *A = assemble(H, real, &c);
     if (!A)

@@ -23,7 +23,9 @@ struct ap_hermitian {
 };
 
 /* Systems of at most this many unknowns go to CHOLMOD directly. */
+#ifndef AP_HERMITIAN_DIRECT_MAX
 #define AP_HERMITIAN_DIRECT_MAX 20000
+#endif
 
 /* Solves H x = b, writing x (n values) on success; on entry x holds the
  * initial guess of the iterative solver (ignored by the direct one). real: H and b are real

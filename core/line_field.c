@@ -55,6 +55,12 @@ double ap_line_energy(const struct ap_face_graph *g, const double complex *z,
     return wsum > 0.0 ? sum / wsum : NAN;
 }
 
+/* d_f, or its real part for a real scalar problem. */
+static double complex value(const struct ap_section_problem *p, int f)
+{
+    return p->transport ? p->d[f] : creal(p->d[f]);
+}
+
 struct system {
     int *ptr, *col;
     double complex *val, *rhs, *sol;
@@ -71,14 +77,14 @@ static void assemble(const struct ap_section_problem *p, const int *idx, struct 
         if (idx[f] < 0)
             continue;
         double diag = p->mu ? p->mu[f] : 0.0;
-        double complex b = diag * p->d[f];
+        double complex b = diag * value(p, f);
         int at = k++;
         for (int j = g->adj_start[f]; j < g->adj_start[f + 1]; j++) {
             int e = g->adj_edge[j], o = ap_face_graph_other(g, e, f);
             double complex r = p->transport ? ap_line_transport(g, e, f) : 1.0;
             diag += g->weight[e];
             if (idx[o] < 0) {
-                b += g->weight[e] * r * p->d[o];
+                b += g->weight[e] * r * value(p, o);
             } else {
                 s->col[k] = idx[o];
                 s->val[k++] = -g->weight[e] * r;
@@ -123,7 +129,7 @@ enum ap_status ap_section_minimize(const struct ap_section_problem *p, double co
     if (st != AP_OK)
         goto cleanup_system;
     for (int f = 0; f < g->nf; f++)
-        x[f] = idx[f] < 0 ? p->d[f] : s.sol[idx[f]];
+        x[f] = idx[f] < 0 ? value(p, f) : s.sol[idx[f]];
 cleanup_system:
     free(s.sol);
     free(s.rhs);

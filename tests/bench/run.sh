@@ -325,6 +325,8 @@ $(field write "$line") + $(field timeout "$line")")
     [ "$drc" -eq 0 ] || echo "bench: anisoparamd exited $drc after SIGTERM" >&2
 fi
 
+. "$root/tests/bench/field.sh"
+
 # ---------------------------------------------------------------- summary
 w100k=$(core_get disk_100000 3)
 w1m=$(core_get disk_1000000 3)

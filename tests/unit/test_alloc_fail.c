@@ -22,6 +22,8 @@
 #include <string.h>
 
 #include "core/ap.h"
+#include "core/field.h"
+#include "core/line_field.h"
 #include "tests/support/mesh_gen.h"
 #include "tests/support/testlib.h"
 
@@ -294,6 +296,125 @@ static void test_persistent(void)
         failure_loop(&SETUPS[i], true);
 }
 
+/* ------------------------------------------------- the field functions */
+
+enum field_call { FIELD_SMOOTH_SOFT, FIELD_SMOOTH_HARD, FIELD_FEATURE, FIELD_CURVATURE, FIELD_AMG };
+
+static const char *const FIELD_CALL_NAMES[] = {
+    "ap_field_smooth soft", "ap_field_smooth hard", "ap_field_generate feature",
+    "ap_field_generate curvature-max", "ap_hermitian_solve multigrid"};
+
+/* One call of the field functions on a bumpy patch, output into out (3 nf). */
+static enum ap_status field_call(enum field_call c, const struct test_mesh *tm, const double *h,
+                                 const unsigned char *given, double *out, struct ap_error *err)
+{
+    struct ap_mesh m = test_mesh_view(tm);
+    struct ap_field_report rep;
+    struct ap_field_spec spec;
+    enum ap_status st;
+    switch (c) {
+    case FIELD_SMOOTH_SOFT:
+    case FIELD_SMOOTH_HARD:
+        st = ap_field_smooth(&m, h, c == FIELD_SMOOTH_HARD ? given : NULL,
+                             c == FIELD_SMOOTH_HARD ? NAN : 0.1, out, &rep, err);
+        if (st == AP_OK)
+            ap_field_report_free(&rep);
+        return st;
+    case FIELD_FEATURE:
+    case FIELD_CURVATURE:
+        ap_field_spec_init(&spec, c == FIELD_FEATURE ? AP_FIELD_FEATURE : AP_FIELD_CURVATURE_MAX);
+        return ap_field_generate(&m, &spec, out, NULL, err);
+    case FIELD_AMG: {
+        /* the multigrid path (direct_max 1) on the face Laplacian of tm */
+        struct ap_topology t;
+        struct ap_face_graph g;
+        if ((st = ap_topology_build(&m, &t, err)) != AP_OK)
+            return st;
+        if ((st = ap_face_graph_build(&m, &t, &g, err)) == AP_OK) {
+            double complex *x = malloc(sizeof(double complex) * (size_t)tm->nf);
+            double complex *d = malloc(sizeof(double complex) * (size_t)tm->nf);
+            if (!x || !d) {
+                st = ap_error_set(err, AP_ENOMEM, -1, "test");
+            } else {
+                for (int f = 0; f < tm->nf; f++)
+                    d[f] = h[3 * f] + I * h[3 * f + 1];
+                struct ap_section_problem q = {
+                    .g = &g, .transport = true, .fixed = given, .d = d, .direct_max = 1};
+                if ((st = ap_section_minimize(&q, x, err)) == AP_OK)
+                    for (int f = 0; f < tm->nf; f++) {
+                        out[3 * f] = creal(x[f]);
+                        out[3 * f + 1] = cimag(x[f]);
+                        out[3 * f + 2] = 0.0;
+                    }
+            }
+            free(x);
+            free(d);
+            ap_face_graph_free(&g);
+        }
+        ap_topology_free(&t);
+        return st;
+    }
+    }
+    return AP_EINVAL;
+}
+
+static void field_failure_loop(enum field_call c, bool persist)
+{
+    struct test_mesh tm;
+    CHECK(test_mesh_bumpy_patch(300, 5, &tm) == 0, "out of memory");
+    int nf = tm.nf;
+    double *h = test_field_radial(&tm, NULL, 1.0), *ref = malloc(sizeof(double) * 3 * nf),
+           *out = malloc(sizeof(double) * 3 * nf);
+    unsigned char *given = calloc((size_t)nf, 1);
+    for (int f = 0; f < nf; f += 6)
+        given[f] = 1;
+    const char *name = FIELD_CALL_NAMES[c];
+    struct ap_error err;
+    enum ap_status st = field_call(c, &tm, h, given, ref, &err); /* warm-up, reference */
+    CHECK(st == AP_OK, "%s: reference run: %s", name, err.detail);
+    int enomem = 0, recovered = 0;
+    for (long k = 1; st == AP_OK && k < 100000; k++) {
+        for (int i = 0; i < 3 * nf; i++)
+            out[i] = -7.0;
+        arm(k, persist);
+        enum ap_status r = field_call(c, &tm, h, given, out, &err);
+        long leaked = live_now();
+        bool hit = injected;
+        long total = seen;
+        disarm();
+        double worst = 0.0;
+        for (int i = 0; i < 3 * nf; i++)
+            worst = fmax(worst, fabs(out[i] - (r == AP_OK ? ref[i] : -7.0)));
+        if (!hit) {
+            CHECK(r == AP_OK && worst <= 1e-12, "%s: clean run: %s", name, ap_status_code(r));
+            printf("# %s (%s): %ld allocations; %d runs returned AP_ENOMEM, %d recovered\n", name,
+                   persist ? "persistent" : "one-shot", total, enomem, recovered);
+            break;
+        }
+        enomem += r == AP_ENOMEM;
+        recovered += r == AP_OK;
+        CHECK(r == AP_ENOMEM || r == AP_OK, "%s: failing allocation %ld returned %s (%s)", name, k,
+              ap_status_code(r), err.detail);
+        CHECK(leaked == 0, "%s: failing allocation %ld: %ld blocks leaked", name, k, leaked);
+        CHECK(worst <= 1e-12, "%s: allocation %ld: output %s (off by %g)", name, k,
+              r == AP_OK ? "differs after recovering" : "written on failure", worst);
+    }
+    CHECK(enomem > 0, "%s: no run returned AP_ENOMEM", name);
+    free(h);
+    free(ref);
+    free(out);
+    free(given);
+    test_mesh_free(&tm);
+}
+
+static void test_field_functions(void)
+{
+    for (int c = FIELD_SMOOTH_SOFT; c <= FIELD_AMG; c++) {
+        field_failure_loop((enum field_call)c, false);
+        field_failure_loop((enum field_call)c, true);
+    }
+}
+
 #endif /* AP_TEST_ASAN */
 
 #ifdef AP_TEST_ASAN
@@ -318,6 +439,8 @@ int main(int argc, char **argv)
     static const struct test_case cases[] = {
         {"allocation failure (one at a time): AP_ENOMEM, nothing leaks", test_one_shot},
         {"allocation failure (all from the Nth on): AP_ENOMEM, nothing leaks", test_persistent},
+        {"field smoothing, generators, multigrid: AP_ENOMEM, nothing leaks, outputs untouched",
+         test_field_functions},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof *cases));
 }
