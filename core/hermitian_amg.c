@@ -46,6 +46,7 @@ struct csr {
 
 struct level {
     struct csr A, P, R; /* R = P^H; P, R unused on the coarsest level */
+    double *inv_diag;
     double complex *r, *x, *b;
 };
 
@@ -59,6 +60,12 @@ static inline double complex cmul(double complex a, double complex b)
 {
     return CMPLX(creal(a) * creal(b) - cimag(a) * cimag(b),
                  creal(a) * cimag(b) + cimag(a) * creal(b));
+}
+
+/* |a| without hypot's overflow care: entries here are O(edge weights). */
+static inline double magnitude(double complex a)
+{
+    return sqrt(creal(a) * creal(a) + cimag(a) * cimag(a));
 }
 
 static inline double complex cdiv_real(double complex a, double d)
@@ -189,7 +196,7 @@ static void seed_aggregate(const struct csr *A, const double *d, int i, int id, 
         int j = A->col[k];
         if (strong(A, d, i, k) && agg[j] < 0) {
             agg[j] = id;
-            q[j] = -conj(A->val[k]) / cabs(A->val[k]); /* a_ji = conj(a_ij) */
+            q[j] = -conj(A->val[k]) / magnitude(A->val[k]); /* a_ji = conj(a_ij) */
         }
     }
 }
@@ -221,9 +228,9 @@ static int aggregate(const struct csr *A, const double *d, int *agg, double comp
         int best = -1;
         double bw = 0.0;
         for (int k = A->ptr[i]; k < A->ptr[i + 1]; k++)
-            if (strong(A, d, i, k) && first[A->col[k]] && cabs(A->val[k]) > bw) {
+            if (strong(A, d, i, k) && first[A->col[k]] && magnitude(A->val[k]) > bw) {
                 best = k;
-                bw = cabs(A->val[k]);
+                bw = magnitude(A->val[k]);
             }
         if (best >= 0) {
             int j = A->col[best];
@@ -253,7 +260,7 @@ static bool smooth_prolongator(const struct csr *A, const double *d, const int *
         double s = d[i];
         for (int k = A->ptr[i]; k < A->ptr[i + 1]; k++)
             if (strong(A, d, i, k)) {
-                s += cabs(A->val[k]);
+                s += magnitude(A->val[k]);
                 nnz++;
             }
         rho = fmax(rho, s / d[i]);
@@ -335,6 +342,7 @@ static void amg_free(struct amg *h)
         free(h->lev[l].r);
         free(h->lev[l].x);
         free(h->lev[l].b);
+        free(h->lev[l].inv_diag);
     }
     free(h->chol);
     memset(h, 0, sizeof *h);
@@ -387,8 +395,11 @@ static enum ap_status amg_setup(const struct ap_hermitian *H, struct amg *h)
         L->r = malloc(sizeof(double complex) * n);
         L->x = malloc(sizeof(double complex) * n);
         L->b = malloc(sizeof(double complex) * n);
-        if (!L->r || !L->x || !L->b)
+        L->inv_diag = malloc(sizeof(double) * n);
+        if (!L->r || !L->x || !L->b || !L->inv_diag)
             return AP_ENOMEM;
+        for (int i = 0; i < L->A.n; i++)
+            L->inv_diag[i] = 1.0 / diag_of(&L->A, i);
         bool stop = true;
         if (L->A.n > COARSE_MAX && l + 1 < MAX_LEVELS && !coarsen(h, l, &stop))
             return AP_ENOMEM;
@@ -402,21 +413,17 @@ static enum ap_status amg_setup(const struct ap_hermitian *H, struct amg *h)
     return dense_cholesky(C, &h->chol);
 }
 
-/* One Gauss-Seidel sweep on A x = b, forward or backward. */
-static void gauss_seidel(const struct csr *A, const double complex *b, double complex *x,
-                         bool forward)
+/* One Gauss-Seidel sweep on A x = b, forward or backward, in the update
+ * form x_i += (b_i - (A x)_i) / a_ii (no branch on the diagonal). */
+static void gauss_seidel(const struct csr *A, const double *inv_diag, const double complex *b,
+                         double complex *x, bool forward)
 {
     for (int s = 0; s < A->n; s++) {
         int i = forward ? s : A->n - 1 - s;
         double complex t = b[i];
-        double diag = 0.0;
-        for (int k = A->ptr[i]; k < A->ptr[i + 1]; k++) {
-            if (A->col[k] == i)
-                diag = creal(A->val[k]);
-            else
-                t -= cmul(A->val[k], x[A->col[k]]);
-        }
-        x[i] = cdiv_real(t, diag);
+        for (int k = A->ptr[i]; k < A->ptr[i + 1]; k++)
+            t -= cmul(A->val[k], x[A->col[k]]);
+        x[i] += t * inv_diag[i];
     }
 }
 
@@ -447,12 +454,12 @@ static void vcycle(const struct amg *h, int l)
             dense_solve(h->chol, n, L->b, L->x);
         } else {
             for (int s = 0; s < 4; s++)
-                gauss_seidel(&L->A, L->b, L->x, s % 2 == 0);
+                gauss_seidel(&L->A, L->inv_diag, L->b, L->x, s % 2 == 0);
         }
         return;
     }
     const struct level *C = &h->lev[l + 1];
-    gauss_seidel(&L->A, L->b, L->x, true);
+    gauss_seidel(&L->A, L->inv_diag, L->b, L->x, true);
     for (int i = 0; i < n; i++) {
         double complex t = L->b[i];
         for (int k = L->A.ptr[i]; k < L->A.ptr[i + 1]; k++)
@@ -469,7 +476,7 @@ static void vcycle(const struct amg *h, int l)
     for (int i = 0; i < n; i++)
         for (int k = L->P.ptr[i]; k < L->P.ptr[i + 1]; k++)
             L->x[i] += cmul(L->P.val[k], C->x[L->P.col[k]]);
-    gauss_seidel(&L->A, L->b, L->x, false);
+    gauss_seidel(&L->A, L->inv_diag, L->b, L->x, false);
 }
 
 static double dot_re(const double complex *a, const double complex *b, int n)
