@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "api/json.h"
 #include "api/text_scan.h"
 
 static bool alloc_field(int nf, double **d, unsigned char **g, struct api_error *err)
@@ -19,7 +20,7 @@ static bool alloc_field(int nf, double **d, unsigned char **g, struct api_error 
         return true;
     free(*d);
     free(*g);
-    return api_fail(err, API_CODE_INTERNAL, "out of memory reading the direction field");
+    return api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory reading the direction field");
 }
 
 /* [x, y, z] of numbers into v. */
@@ -184,12 +185,10 @@ bool api_directions_read_sparse(const char *text, size_t len, int nf, double **o
     while (p < end && (is_sep(*p) || *p == '\n'))
         p++;
     if (p < end && *p == '[') {
-        const char *at = NULL;
-        cJSON *root = cJSON_ParseWithLengthOpts(text, len, &at, 0);
+        cJSON *root =
+            api_json_parse(text, len, API_CODE_MALFORMED_DIRECTIONS, "the direction field", err);
         if (!root)
-            return api_fail(err, API_CODE_MALFORMED_DIRECTIONS,
-                            "the direction field is not valid JSON (near byte %ld)",
-                            at && at >= text ? (long)(at - text) : -1L);
+            return false;
         bool ok = api_directions_sparse_from_cjson(root, "directions", nf, out, given, err);
         cJSON_Delete(root);
         return ok;

@@ -14,7 +14,8 @@
  * failure nothing is allocated. Errors: syntax is API_CODE_MALFORMED_DIRECTIONS
  * naming the line or entry; the wrong number of entries API_CODE_DIRECTIONS_COUNT;
  * a face out of range in the list form the core status AP_EFIELD_RANGE (422
- * field_face_out_of_range, element = that face). Non-finite numbers pass
+ * field_face_out_of_range, element = that face); out of memory
+ * API_CODE_OUT_OF_MEMORY (503). Non-finite numbers pass
  * through: the core rejects them with AP_EDIRECTIONS naming the face.
  */
 #ifndef API_DIRECTIONS_SPARSE_H

@@ -241,8 +241,9 @@ cleanup_graph:
     return st;
 }
 
-enum ap_status ap_field_energy(const struct ap_mesh *m, const double *h, double *energy,
-                               struct ap_error *err)
+/* ap_field_energy (sing NULL) or ap_field_singularities (energy NULL) of h. */
+static enum ap_status measure(const struct ap_mesh *m, const double *h, double *energy,
+                              struct ap_field_singularities *sing, struct ap_error *err)
 {
     struct ap_topology t;
     struct ap_face_graph g;
@@ -255,8 +256,10 @@ enum ap_status ap_field_energy(const struct ap_mesh *m, const double *h, double 
     unsigned char *has = malloc(nf);
     if (!z || !len || !has)
         st = ap_error_set(err, AP_ENOMEM, -1, "out of memory measuring the field");
-    else if ((st = read_field(&g, h, NULL, z, len, has, err)) == AP_OK)
+    else if ((st = read_field(&g, h, NULL, z, len, has, err)) == AP_OK && energy)
         *energy = ap_line_energy(&g, z, has);
+    else if (st == AP_OK)
+        st = ap_field_index_compute(m, &t, &g, z, has, sing, err);
     free(z);
     free(len);
     free(has);
@@ -265,26 +268,14 @@ enum ap_status ap_field_energy(const struct ap_mesh *m, const double *h, double 
     return st;
 }
 
+enum ap_status ap_field_energy(const struct ap_mesh *m, const double *h, double *energy,
+                               struct ap_error *err)
+{
+    return measure(m, h, energy, NULL, err);
+}
+
 enum ap_status ap_field_singularities(const struct ap_mesh *m, const double *h,
                                       struct ap_field_singularities *out, struct ap_error *err)
 {
-    struct ap_topology t;
-    struct ap_face_graph g;
-    enum ap_status st = build_graph(m, &t, &g, err);
-    if (st != AP_OK)
-        return st;
-    size_t nf = (size_t)m->nf + 1;
-    double complex *z = malloc(sizeof(double complex) * nf);
-    double *len = malloc(sizeof(double) * nf);
-    unsigned char *has = malloc(nf);
-    if (!z || !len || !has)
-        st = ap_error_set(err, AP_ENOMEM, -1, "out of memory measuring the field");
-    else if ((st = read_field(&g, h, NULL, z, len, has, err)) == AP_OK)
-        st = ap_field_index_compute(m, &t, &g, z, has, out, err);
-    free(z);
-    free(len);
-    free(has);
-    ap_face_graph_free(&g);
-    ap_topology_free(&t);
-    return st;
+    return measure(m, h, NULL, out, err);
 }

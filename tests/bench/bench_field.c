@@ -10,7 +10,7 @@
  * 500k faces and more) and the median wall time is printed, with its ratio
  * to the median time of ap_parameterize's solve stage (res.ms.solve, clamped
  * scheme, unit radial field, β = 1) on the same mesh, measured in the same
- * run. Memory is tuned as in the CLI and the daemon (api/process_tuning.h).
+ * run. Memory is tuned as in the CLI and the daemon (platform/process_tuning.h).
  * Writes nothing.
  */
 #include <math.h>
@@ -19,7 +19,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "api/process_tuning.h"
+#include "platform/process_tuning.h"
 #include "core/field.h"
 #include "tests/support/mesh_gen.h"
 
@@ -160,7 +160,7 @@ static int bench_size(long faces, int runs)
 
 int main(int argc, char **argv)
 {
-    api_tune_process_memory(argv); /* the CLI's and the daemon's malloc settings */
+    platform_tune_memory(argv); /* the CLI's and the daemon's malloc settings */
     long sizes[8] = {100000, 1000000};
     int n = 2;
     if (argc > 1) {

@@ -41,3 +41,22 @@ void test_surface_param(const struct test_mesh *m, int v, int n, double xy[2])
     xy[0] = (double)(v % n) / (n - 1);
     xy[1] = (double)(v / n) / (n - 1);
 }
+
+bool test_surface_interior_face(const struct test_mesh *m, int f, int n, double margin)
+{
+    for (int k = 0; k < 3; k++) {
+        double xy[2];
+        test_surface_param(m, m->tri[3 * f + k], n, xy);
+        if (xy[0] < margin || xy[0] > 1 - margin || xy[1] < margin || xy[1] > 1 - margin)
+            return false;
+    }
+    return true;
+}
+
+double test_line_angle(const double a[3], const double b[3])
+{
+    double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+    return atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]),
+                 fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2])) *
+           57.29577951308232;
+}

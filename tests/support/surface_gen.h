@@ -14,6 +14,8 @@
 #ifndef TEST_SURFACE_GEN_H
 #define TEST_SURFACE_GEN_H
 
+#include <stdbool.h>
+
 #include "tests/support/mesh_gen.h"
 
 /* Returns 0, or -1 when out of memory (m then holds nothing). */
@@ -24,5 +26,10 @@ int test_mesh_sphere_cap(int n, double jitter, uint64_t seed, double half_width,
 
 /* The square-grid (x, y) a vertex of those patches came from. */
 void test_surface_param(const struct test_mesh *m, int v, int n, double xy[2]);
+/* True when the three vertices of face f came from [margin, 1 - margin]^2. */
+bool test_surface_interior_face(const struct test_mesh *m, int f, int n, double margin);
+
+/* The angle between two lines (the signs of a and b ignored), in degrees. */
+double test_line_angle(const double a[3], const double b[3]);
 
 #endif

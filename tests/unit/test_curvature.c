@@ -9,8 +9,6 @@
 #include "tests/support/surface_gen.h"
 #include "tests/support/testlib.h"
 
-static const double DEG = 57.29577951308232;
-
 struct tensor {
     struct ap_topology t;
     struct ap_face_graph g;
@@ -42,27 +40,6 @@ static void max_direction(const struct tensor *s, int f, double out[3])
     ap_curvature_principal(s->II + 3 * f, &mag, &z, &an);
     ap_face_vector(&s->g, f, csqrt(z), out);
 }
-
-static double line_angle(const double *a, const double *b)
-{
-    double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-    return atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]),
-                 fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2])) *
-           DEG;
-}
-
-/* Faces whose three vertices lie in [margin, 1 - margin]^2 of the grid. */
-static bool interior_face(const struct test_mesh *m, int f, int n, double margin)
-{
-    for (int k = 0; k < 3; k++) {
-        double xy[2];
-        test_surface_param(m, m->tri[3 * f + k], n, xy);
-        if (xy[0] < margin || xy[0] > 1 - margin || xy[1] < margin || xy[1] > 1 - margin)
-            return false;
-    }
-    return true;
-}
-
 static void test_cylinder_max_curvature_runs_around_the_axis(void)
 {
     const int n = 40;
@@ -72,7 +49,7 @@ static void test_cylinder_max_curvature_runs_around_the_axis(void)
     CHECK(test_mesh_cylinder(n, 0.1, 3, R, 1.0, 2.0, &m) == 0 && tensor_build(&m, &s), "build");
     int count = 0, good = 0, mag_good = 0;
     for (int f = 0; f < m.nf; f++) {
-        if (!interior_face(&m, f, n, 0.1))
+        if (!test_surface_interior_face(&m, f, n, 0.1))
             continue;
         double c[3] = {0, 0, 0}, d[3], mag, an;
         double complex z;
@@ -83,7 +60,7 @@ static void test_cylinder_max_curvature_runs_around_the_axis(void)
         max_direction(&s, f, d);
         ap_curvature_principal(s.II + 3 * f, &mag, &z, &an);
         count++;
-        good += line_angle(d, around) <= 5.0;
+        good += test_line_angle(d, around) <= 5.0;
         mag_good += fabs(mag * R - 1.0) < 0.05 && fabs(an * R - 1.0) < 0.05;
     }
     CHECK(good >= 0.9 * count, "%d of %d faces within 5 deg of the circle", good, count);
@@ -99,7 +76,7 @@ static void test_sphere_is_umbilic_with_magnitude_sqrt2_over_r(void)
     CHECK(test_mesh_sphere_cap(31, 0.1, 5, 0.6, &m) == 0 && tensor_build(&m, &s), "build");
     int count = 0, good = 0;
     for (int f = 0; f < m.nf; f++) {
-        if (!interior_face(&m, f, 31, 0.1))
+        if (!test_surface_interior_face(&m, f, 31, 0.1))
             continue;
         double mag, an;
         double complex z;
@@ -144,7 +121,7 @@ static void test_flipping_the_orientation_keeps_the_directions(void)
         ap_curvature_principal(b.II + 3 * i, &mb, &zb, &ab);
         max_direction(&a, i, da);
         max_direction(&b, i, db);
-        bad += (aa > 1e-6 && line_angle(da, db) > 1e-6) || fabs(ma - mb) > 1e-9 * (1 + ma);
+        bad += (aa > 1e-6 && test_line_angle(da, db) > 1e-6) || fabs(ma - mb) > 1e-9 * (1 + ma);
     }
     CHECK(bad == 0, "%d faces changed", bad);
     tensor_free(&a);

@@ -13,33 +13,12 @@
 #include "tests/support/surface_gen.h"
 #include "tests/support/testlib.h"
 
-static const double DEG = 57.29577951308232;
-
-static double line_angle(const double *a, const double *b)
-{
-    double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-    return atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]),
-                 fabs(a[0] * b[0] + a[1] * b[1] + a[2] * b[2])) *
-           DEG;
-}
-
 static void centroid(const struct test_mesh *m, int f, double c[3])
 {
     c[0] = c[1] = c[2] = 0.0;
     for (int k = 0; k < 3; k++)
         for (int i = 0; i < 3; i++)
             c[i] += m->xyz[3 * m->tri[3 * f + k] + i] / 3.0;
-}
-
-static bool interior_face(const struct test_mesh *m, int f, int n, double margin)
-{
-    for (int k = 0; k < 3; k++) {
-        double xy[2];
-        test_surface_param(m, m->tri[3 * f + k], n, xy);
-        if (xy[0] < margin || xy[0] > 1 - margin || xy[1] < margin || xy[1] > 1 - margin)
-            return false;
-    }
-    return true;
 }
 
 static enum ap_status generate(const struct test_mesh *m, enum ap_field_kind k, double *h)
@@ -62,14 +41,14 @@ static void test_cylinder_curvature_directions(void)
     int count = 0, around = 0, along = 0, unit = 0;
     const double axis[3] = {0.0, 1.0, 0.0};
     for (int f = 0; f < m.nf; f++) {
-        if (!interior_face(&m, f, n, 0.1))
+        if (!test_surface_interior_face(&m, f, n, 0.1))
             continue;
         double c[3];
         centroid(&m, f, c);
         double u = atan2(c[0], c[2]), circle[3] = {cos(u), 0.0, -sin(u)};
         count++;
-        around += line_angle(hmax + 3 * f, circle) <= 5.0;
-        along += line_angle(hmin + 3 * f, axis) <= 5.0;
+        around += test_line_angle(hmax + 3 * f, circle) <= 5.0;
+        along += test_line_angle(hmin + 3 * f, axis) <= 5.0;
         unit += fabs(sqrt(hmax[3 * f] * hmax[3 * f] + hmax[3 * f + 1] * hmax[3 * f + 1] +
                           hmax[3 * f + 2] * hmax[3 * f + 2]) -
                      1.0) < 1e-12;
@@ -107,7 +86,7 @@ static void test_constant_and_radial_fields_are_projections(void)
         double hn = (h[3 * f] * nrm[0] + h[3 * f + 1] * nrm[1] + h[3 * f + 2] * nrm[2]) / ln;
         double rest[3] = {s.point[0] - h[3 * f], s.point[1] - h[3 * f + 1],
                           s.point[2] - h[3 * f + 2]};
-        bad += fabs(hn) > 1e-12 || (line_angle(rest, nrm) > 1e-6 &&
+        bad += fabs(hn) > 1e-12 || (test_line_angle(rest, nrm) > 1e-6 &&
                                     fabs(rest[0]) + fabs(rest[1]) + fabs(rest[2]) > 1e-12);
     }
     CHECK(bad == 0, "constant: %d faces not a projection", bad);

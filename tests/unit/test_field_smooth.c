@@ -9,9 +9,8 @@
 #include "core/field.h"
 #include "tests/support/mesh_gen.h"
 #include "tests/support/mesh_load.h"
+#include "tests/support/surface_gen.h"
 #include "tests/support/testlib.h"
-
-static const double DEG = 57.29577951308232;
 
 static double dot3(const double *a, const double *b)
 {
@@ -21,13 +20,6 @@ static double dot3(const double *a, const double *b)
 static double norm3(const double *a)
 {
     return sqrt(dot3(a, a));
-}
-
-/* Angle between two lines (sign ignored), degrees. */
-static double line_angle(const double *a, const double *b)
-{
-    double c[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-    return atan2(norm3(c), fabs(dot3(a, b))) * DEG;
 }
 
 static double *constant_field(int nf, double x, double y, double z)
@@ -73,7 +65,7 @@ static void test_constant_field_on_flat_patch_is_unchanged(void)
         CHECK(ap_field_smooth(&v, h, NULL, weights[w], out, &rep, &err) == AP_OK, "%s", err.detail);
         double worst = 0.0, worst_len = 0.0;
         for (int f = 0; f < m.nf; f++) {
-            worst = fmax(worst, line_angle(out + 3 * f, h + 3 * f));
+            worst = fmax(worst, test_line_angle(out + 3 * f, h + 3 * f));
             worst_len = fmax(worst_len, fabs(norm3(out + 3 * f) - 1.0));
         }
         CHECK(worst < 1e-6 && worst_len < 1e-9, "weight %g: angle %g deg, length %g", weights[w],
@@ -102,7 +94,7 @@ static void test_soft_smoothing_removes_noise_on_30_percent(void)
     CHECK(ap_field_smooth(&v, h, NULL, 0.01, out, &rep, &err) == AP_OK, "%s", err.detail);
     int close = 0;
     for (int f = 0; f < m.nf; f++)
-        close += line_angle(out + 3 * f, c) <= 5.0;
+        close += test_line_angle(out + 3 * f, c) <= 5.0;
     CHECK(close >= 0.95 * m.nf, "%d of %d faces within 5 degrees", close, m.nf);
     CHECK(rep.energy_after <= rep.energy_before, "energy %g -> %g", rep.energy_before,
           rep.energy_after);
@@ -307,7 +299,7 @@ static void test_length_is_harmonic_between_the_given_lengths(void)
     double worst = 0.0;
     for (int f = 0; f < nf; f++)
         if (norm3(out + 3 * f) > 0.0)
-            worst = fmax(worst, line_angle(out + 3 * f, (double[3]){1.0, 0.0, 0.0}));
+            worst = fmax(worst, test_line_angle(out + 3 * f, (double[3]){1.0, 0.0, 0.0}));
     CHECK(worst < 1e-6, "direction moved by %g degrees", worst);
     ap_field_report_free(&rep);
     free(given);

@@ -1,9 +1,10 @@
 /*
  * process_tuning.h -- process-wide memory settings the CLI and the daemon
- * apply first thing in main() (the core and the codecs set no globals).
+ * apply first thing in main(). Linked into the binaries only: the core and
+ * the codecs set no globals.
  */
-#ifndef API_PROCESS_TUNING_H
-#define API_PROCESS_TUNING_H
+#ifndef PLATFORM_PROCESS_TUNING_H
+#define PLATFORM_PROCESS_TUNING_H
 
 /* Asks glibc's malloc for transparent huge pages, one arena for all threads,
  * and keeps freed memory for reuse. The hugetlb tunable is read only when a process starts, so when it
@@ -11,6 +12,6 @@
  * (same pid, same argv); if that fails it goes on with what mallopt() can
  * set. A GLIBC_TUNABLES that already names glibc.malloc.hugetlb is left as
  * the user set it. Call before any thread starts. */
-void api_tune_process_memory(char **argv);
+void platform_tune_memory(char **argv);
 
 #endif

@@ -1,19 +1,14 @@
 /*
  * process_tuning.c -- see process_tuning.h.
  *
- * Why: a solve touches hundreds of MB (about 2 GB at 1M vertices) of fresh
- * memory, and on the 2-core VMs this runs on a 4 KB page fault costs about
- * 3 ms per MB. Measured on the 100k-vertex benchmark patch (whole CLI run,
- * median of 3): 1.81 s with glibc's defaults, 1.39 s with the mallopt()
- * settings below, 0.77 s with huge pages as well. One arena: worker threads
- * otherwise get arenas whose big blocks are mmap'd and unmapped per request,
- * so every request faults its memory in again; in the main arena they are
- * reused (daemon, repeated 100k requests: 0.60-0.65 s -> 0.49 s each). The
- * price is one malloc lock for all workers, and a solve makes few, large
- * allocations.
+ * Why: a solve touches hundreds of MB of fresh memory, and page faults on
+ * 4 KB pages dominate on the VMs this runs on; huge pages, kept freed memory
+ * and one malloc arena (so the daemon's workers reuse big blocks across
+ * requests) roughly halve a large run. Measurements: docs/PERF.md,
+ * "Process memory tuning".
  */
 #define _GNU_SOURCE /* mallopt's M_ constants */
-#include "api/process_tuning.h"
+#include "platform/process_tuning.h"
 
 #include <malloc.h>
 #include <stdio.h>
@@ -25,7 +20,7 @@
 #define TRIM_THRESHOLD (1L << 30)   /* keep up to 1 GB of freed memory for the next job */
 #define TOP_PAD        (16L << 20)
 
-void api_tune_process_memory(char **argv)
+void platform_tune_memory(char **argv)
 {
     const char *old = getenv("GLIBC_TUNABLES");
 
