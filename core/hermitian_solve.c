@@ -172,7 +172,7 @@ enum ap_status ap_hermitian_solve(const struct ap_hermitian *H, bool real, const
     if (H->n == 0)
         return AP_OK;
     if (H->n > direct_max) {
-        enum ap_status st = ap_hermitian_amg_solve(H, b, x, iterations, err);
+        enum ap_status st = ap_hermitian_amg_solve(H, real, b, x, iterations, err);
         if (st != AP_ESOLVE) /* did not converge: the factorization decides */
             return st;
     }

@@ -338,21 +338,26 @@ static enum ap_status field_call(enum field_call c, const struct test_mesh *tm, 
             return st;
         if ((st = ap_face_graph_build(&m, &t, &g, err)) == AP_OK) {
             double complex *x = malloc(sizeof(double complex) * (size_t)tm->nf);
+            double complex *s = malloc(sizeof(double complex) * (size_t)tm->nf);
             double complex *d = malloc(sizeof(double complex) * (size_t)tm->nf);
-            if (!x || !d) {
+            if (!x || !s || !d) {
                 st = ap_error_set(err, AP_ENOMEM, -1, "test");
             } else {
                 for (int f = 0; f < tm->nf; f++)
                     d[f] = h[3 * f] + I * h[3 * f + 1];
                 struct ap_section_problem q = {
                     .g = &g, .transport = true, .fixed = given, .d = d, .direct_max = 1};
-                if ((st = ap_section_minimize(&q, x, err)) == AP_OK)
+                struct ap_section_problem qr = q; /* and the real multigrid, as for lengths */
+                qr.transport = false;
+                if ((st = ap_section_minimize(&q, x, err)) == AP_OK &&
+                    (st = ap_section_minimize(&qr, s, err)) == AP_OK)
                     for (int f = 0; f < tm->nf; f++) {
                         out[3 * f] = creal(x[f]);
                         out[3 * f + 1] = cimag(x[f]);
-                        out[3 * f + 2] = 0.0;
+                        out[3 * f + 2] = creal(s[f]);
                     }
             }
+            free(s);
             free(x);
             free(d);
             ap_face_graph_free(&g);
