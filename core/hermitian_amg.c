@@ -40,10 +40,20 @@
 #define COARSE_MAX 120
 #define MAX_LEVELS 20
 
+/* re + i im. Not CMPLX: glibc defines it for GCC only. A complex number is
+ * laid out as double[2] (C11 6.2.5p13). */
+static inline double complex make_complex(double re, double im)
+{
+    double complex z;
+    ((double *)&z)[0] = re;
+    ((double *)&z)[1] = im;
+    return z;
+}
+
 static inline double complex cmul(double complex a, double complex b)
 {
-    return CMPLX(creal(a) * creal(b) - cimag(a) * cimag(b),
-                 creal(a) * cimag(b) + cimag(a) * creal(b));
+    return make_complex(creal(a) * creal(b) - cimag(a) * cimag(b),
+                        creal(a) * cimag(b) + cimag(a) * creal(b));
 }
 
 /* |a| without hypot's overflow care: entries here are O(edge weights). */
@@ -54,7 +64,7 @@ static inline double magnitude(double complex a)
 
 static inline double complex cdiv_real(double complex a, double d)
 {
-    return CMPLX(creal(a) / d, cimag(a) / d);
+    return make_complex(creal(a) / d, cimag(a) / d);
 }
 
 /* The two instances of hermitian_amg_impl.h: complex, then real. */

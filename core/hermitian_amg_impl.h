@@ -58,58 +58,63 @@ static double NAME(diag_of)(const struct NAME(csr) * a, int i)
     return 0.0;
 }
 
-/* C = A B by rows (Gustavson): a symbolic pass counts each row's entries,
- * the numeric pass fills them; mark and acc are workspaces of B->m. */
-static bool NAME(spgemm)(const struct NAME(csr) * A, const struct NAME(csr) * B,
-                         struct NAME(csr) * C)
+/* Doubles the capacity of C's column and value arrays. */
+static bool NAME(grow)(struct NAME(csr) * C, size_t *cap)
 {
-    int *mark = malloc(sizeof(int) * ((size_t)B->m + 1));
-    SCALAR *acc = malloc(sizeof(SCALAR) * ((size_t)B->m + 1));
-    int *count = malloc(sizeof(int) * ((size_t)A->n + 1));
-    bool ok = mark && acc && count;
-    size_t nnz = 0;
-    for (int j = 0; ok && j < B->m; j++)
-        mark[j] = -1;
-    for (int i = 0; ok && i < A->n; i++) {
-        int c = 0;
-        for (int k = A->ptr[i]; k < A->ptr[i + 1]; k++)
-            for (int q = B->ptr[A->col[k]]; q < B->ptr[A->col[k] + 1]; q++)
-                if (mark[B->col[q]] != i) {
-                    mark[B->col[q]] = i;
-                    c++;
-                }
-        count[i] = c;
-        nnz += (size_t)c;
-    }
-    ok = ok && NAME(csr_alloc)(C, A->n, B->m, nnz);
-    for (int j = 0; ok && j < B->m; j++)
-        mark[j] = -1;
-    size_t at = 0;
-    for (int i = 0; ok && i < A->n; i++) {
-        C->ptr[i] = (int)at;
+    size_t c = 2 * *cap;
+    int *col = realloc(C->col, sizeof(int) * c);
+    if (col)
+        C->col = col;
+    SCALAR *val = col ? realloc(C->val, sizeof(SCALAR) * c) : NULL;
+    if (!val)
+        return false;
+    C->val = val;
+    *cap = c;
+    return true;
+}
+
+/* C = R A P (R = P^H) row by row in one pass (Gustavson's scheme on the
+ * triple product): each coarse row ci accumulates r_(ci,i) a_ij p_(j,cj)
+ * over R's row ci, A's rows and P's rows; mark and acc are workspaces of P->m. */
+static bool NAME(galerkin)(const struct NAME(csr) * A, const struct NAME(csr) * P,
+                           const struct NAME(csr) * R, struct NAME(csr) * C)
+{
+    int nc = R->n;
+    size_t cap = (size_t)A->ptr[A->n] + 16, at = 0;
+    int *mark = malloc(sizeof(int) * ((size_t)P->m + 1));
+    SCALAR *acc = malloc(sizeof(SCALAR) * ((size_t)P->m + 1));
+    bool ok = mark && acc && NAME(csr_alloc)(C, nc, nc, cap);
+    for (int cj = 0; ok && cj < P->m; cj++)
+        mark[cj] = -1;
+    for (int ci = 0; ok && ci < nc; ci++) {
         size_t start = at;
-        for (int k = A->ptr[i]; k < A->ptr[i + 1]; k++) {
-            SCALAR a = A->val[k];
-            for (int q = B->ptr[A->col[k]]; q < B->ptr[A->col[k] + 1]; q++) {
-                int j = B->col[q];
-                if (mark[j] != i) {
-                    mark[j] = i;
-                    C->col[at++] = j;
-                    acc[j] = 0.0;
+        C->ptr[ci] = (int)at;
+        for (int k = R->ptr[ci]; ok && k < R->ptr[ci + 1]; k++) {
+            for (int q = A->ptr[R->col[k]]; ok && q < A->ptr[R->col[k] + 1]; q++) {
+                SCALAR ra = MUL(R->val[k], A->val[q]);
+                int j = A->col[q];
+                for (int t = P->ptr[j]; t < P->ptr[j + 1]; t++) {
+                    int cj = P->col[t];
+                    if (mark[cj] != ci) {
+                        if (at == cap && !(ok = NAME(grow)(C, &cap)))
+                            break;
+                        mark[cj] = ci;
+                        C->col[at++] = cj;
+                        acc[cj] = 0.0;
+                    }
+                    acc[cj] += MUL(ra, P->val[t]);
                 }
-                acc[j] += MUL(a, B->val[q]);
             }
         }
-        for (size_t q = start; q < at; q++)
-            C->val[q] = acc[C->col[q]];
+        for (size_t t = start; ok && t < at; t++)
+            C->val[t] = acc[C->col[t]];
     }
     if (ok)
-        C->ptr[A->n] = (int)at;
+        C->ptr[nc] = (int)at;
+    else
+        NAME(csr_free)(C);
     free(mark);
     free(acc);
-    free(count);
-    if (!ok)
-        NAME(csr_free)(C);
     return ok;
 }
 
@@ -324,11 +329,9 @@ static bool NAME(coarsen)(struct NAME(amg) * h, int l, bool *stop)
             d[i] = NAME(diag_of)(&L->A, i);
         int nagg = NAME(aggregate)(&L->A, d, agg, q, first);
         if (nagg > 0 && nagg < 0.8 * n) {
-            struct NAME(csr) AP = {0};
             ok = NAME(smooth_prolongator)(&L->A, d, agg, q, nagg, &L->P) &&
-                 NAME(conj_transpose)(&L->P, &L->R) && NAME(spgemm)(&L->A, &L->P, &AP) &&
-                 NAME(spgemm)(&L->R, &AP, &h->lev[l + 1].A);
-            NAME(csr_free)(&AP);
+                 NAME(conj_transpose)(&L->P, &L->R) &&
+                 NAME(galerkin)(&L->A, &L->P, &L->R, &h->lev[l + 1].A);
             *stop = !ok;
         }
     }
