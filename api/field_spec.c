@@ -1,48 +1,44 @@
 /*
  * field_spec.c -- parsing a generator's text form into struct ap_field_spec
- * (core/field.h). "NAME" or "NAME:ARGS"; numbers as strtod reads them,
- * separated by commas (blanks around them allowed).
+ * (core/field.h). "NAME" or "NAME:ARGS"; numbers as the other readers scan
+ * them (api_scan_double, independent of the locale), separated by commas
+ * (blanks around them allowed).
  */
 #include "api/field_spec.h"
 
-#include <errno.h>
 #include <limits.h>
 #include <math.h>
-#include <stdlib.h>
 #include <string.h>
 
-static const char *skip_blanks(const char *p)
+#include "api/text_scan.h"
+
+static const char *skip_blanks(const char *p, const char *end)
 {
-    while (*p == ' ' || *p == '\t')
+    while (p < end && api_is_blank(*p))
         p++;
     return p;
 }
 
-/* n comma-separated finite numbers filling all of args. */
-static bool parse_numbers(const char *args, double *out, int n)
+/* n comma-separated finite numbers filling all of [args, end). */
+static bool parse_numbers(const char *args, const char *end, double *out, int n)
 {
     const char *p = args;
     for (int i = 0; i < n; i++) {
-        char *end;
-        p = skip_blanks(p);
-        errno = 0;
-        out[i] = strtod(p, &end);
-        if (end == p || errno == ERANGE || !isfinite(out[i]))
+        p = skip_blanks(p, end);
+        if (!api_scan_double(&p, end, &out[i]) || !isfinite(out[i]))
             return false;
-        p = skip_blanks(end);
-        if (i + 1 < n && *p++ != ',')
+        p = skip_blanks(p, end);
+        if (i + 1 < n && (p >= end || *p++ != ','))
             return false;
     }
-    return *p == '\0';
+    return p == end;
 }
 
-static bool parse_vertex(const char *args, int *out)
+static bool parse_vertex(const char *args, const char *end, int *out)
 {
-    const char *p = skip_blanks(args);
-    char *end;
-    errno = 0;
-    long v = strtol(p, &end, 10);
-    if (end == p || errno == ERANGE || v < 0 || v > INT_MAX || *skip_blanks(end) != '\0')
+    const char *p = skip_blanks(args, end);
+    long long v;
+    if (!api_scan_llong(&p, end, &v) || v < 0 || v > INT_MAX || skip_blanks(p, end) != end)
         return false;
     *out = (int)v;
     return true;
@@ -67,22 +63,22 @@ bool api_field_spec_parse(const char *text, struct ap_field_spec *out, struct ap
         return bad(err, text, "one of " API_FIELD_SPEC_FORMS);
     struct ap_field_spec s;
     ap_field_spec_init(&s, kind);
-    const char *args = colon ? colon + 1 : NULL;
+    const char *args = colon ? colon + 1 : NULL, *end = text + strlen(text);
     switch (kind) {
     case AP_FIELD_CONSTANT:
     case AP_FIELD_RADIAL_POINT:
-        if (!args || !parse_numbers(args, s.point, 3))
+        if (!args || !parse_numbers(args, end, s.point, 3))
             return bad(err, text,
                        kind == AP_FIELD_CONSTANT ? "constant:X,Y,Z (three finite numbers)"
                                                  : "radial:X,Y,Z (three finite numbers)");
         break;
     case AP_FIELD_RADIAL_VERTEX:
-        if (!args || !parse_vertex(args, &s.vertex))
+        if (!args || !parse_vertex(args, end, &s.vertex))
             return bad(err, text, "radial-vertex:ID (a vertex id, 0-based)");
         break;
     case AP_FIELD_FEATURE:
-        if (args &&
-            (!parse_numbers(args, &s.quantile, 1) || !(s.quantile > 0.0) || !(s.quantile < 1.0)))
+        if (args && (!parse_numbers(args, end, &s.quantile, 1) || !(s.quantile > 0.0) ||
+                     !(s.quantile < 1.0)))
             return bad(err, text, "feature or feature:Q with Q strictly between 0 and 1");
         break;
     default:

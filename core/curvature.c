@@ -59,9 +59,9 @@ static void vertex_normals(const struct ap_mesh *m, double *vn)
                 vn[3 * t[k] + i] += w * n[i];
         }
     }
-    for (int v = 0; v < m->nv; v++) {
+    for (int v = 0; v < m->nv; v++) { /* a fan folded onto itself can cancel: leave 0 */
         double *n = vn + 3 * v, len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-        for (int i = 0; i < 3; i++)
+        for (int i = 0; i < 3 && len > 0.0; i++)
             n[i] /= len;
     }
 }

@@ -4,8 +4,9 @@
  *
  * Build and run (from the repository root):
  *   clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -I. \
- *       -fsanitize=fuzzer,address,undefined tests/fuzz/fuzz_field.c $(find api -name '*.c') \
- *       core/status.c -lcjson -lm -o /tmp/fuzz_field
+ *       -fsanitize=fuzzer,address,undefined tests/fuzz/fuzz_field.c api/field_spec.c \
+ *       api/directions_sparse.c api/text_scan.c api/json.c api/error.c api/buf.c core/status.c \
+ *       -lcjson -lm -o /tmp/fuzz_field
  *   /tmp/fuzz_field -max_len=4096
  */
 #include "api/directions_sparse.h"
