@@ -17,9 +17,9 @@ ALLCFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) $(SAN) -MMD -MP
 CPPFLAGS += -I. -I/usr/include/suitesparse
 
 CORE_LIBS   = -lcholmod -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm
-API_LIBS    = -lcjson -lpthread
+API_LIBS    = -lcjson -lcairo -lpthread
 SERVER_LIBS = -lmicrohttpd -lpthread
-TEST_LIBS   = -lcurl -lpthread
+TEST_LIBS   = -lcurl -lpthread -lquadmath -lexpat -lfontconfig
 
 CORE_SRC   = $(wildcard core/*.c)
 API_SRC    = $(wildcard api/*.c)
@@ -131,5 +131,19 @@ clean:
 
 -include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)
 
+# testlib.c finds tests/data/meshes from any working directory, as a last
+# resort at the path of the sources it was built from.
+$(BUILD)/obj/tests/support/testlib.o: CPPFLAGS += -DAP_SOURCE_DIR='"$(CURDIR)"'
+
 # server/openapi.c embeds server/openapi.json with .incbin, which -MMD cannot see.
 $(BUILD)/obj/server/openapi.o: server/openapi.json
+
+# server/static_files.c embeds the web viewer (server/viewer/) and three.js
+# from Debian's libjs-three (THREE_DIR) the same way.
+THREE_DIR ?= /usr/share/javascript/three
+THREE_FILES = $(THREE_DIR)/build/three.module.js $(THREE_DIR)/examples/jsm/controls/OrbitControls.js
+$(BUILD)/obj/server/static_files.o $(BUILD)/obj/tests/http/test_static.o: \
+    CPPFLAGS += -DSRV_THREE_DIR='"$(THREE_DIR)"'
+$(BUILD)/obj/server/static_files.o: $(wildcard server/viewer/*) $(THREE_FILES)
+$(THREE_FILES):
+	@echo "$@ is missing: install libjs-three (scripts/install-deps.sh)" >&2; exit 1
