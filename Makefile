@@ -16,7 +16,7 @@ WARN      = -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wfo
 ALLCFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) $(SAN) -MMD -MP
 CPPFLAGS += -I. -I/usr/include/suitesparse
 
-CORE_LIBS   = -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm
+CORE_LIBS   = -lcholmod -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm
 API_LIBS    = -lcjson -lcairo -lpthread
 SERVER_LIBS = -lmicrohttpd -lpthread
 TEST_LIBS   = -lcurl -lpthread -lquadmath -lexpat -lfontconfig
@@ -77,9 +77,10 @@ $(BUILD)/tests/http_%: $(BUILD)/obj/tests/http/%.o $(SUPPORT_OBJ) $(API_LIB) $(C
 	@mkdir -p $(dir $@)
 	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(CORE_LIBS) $(TEST_LIBS)
 
-$(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(SUPPORT_OBJ) $(API_LIB) $(CORE_LIB)
+# Benchmarks run with the binaries' process tuning (platform/).
+$(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(SUPPORT_OBJ) $(PLATFORM_OBJ) $(API_LIB) $(CORE_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(CORE_LIBS) $(TEST_LIBS)
+	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(CORE_LIBS) $(TEST_LIBS) -ldl
 
 # Builds, then runs the daemon in the foreground (flags via ARGS="--port 9000 ...").
 run: all

@@ -1,7 +1,9 @@
 /*
- * status.c -- names of statuses and schemes, the error setter.
+ * status.c -- names of statuses, schemes and field generators, the error
+ * setter, the field spec's defaults.
  */
 #include "core/ap.h"
+#include "core/field.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -33,6 +35,11 @@ static const struct {
     [AP_ESOLVE] = {"solver_failed", "the sparse linear solve failed"},
     [AP_ELIMIT] = {"limit_exceeded", "the input is over a configured limit"},
     [AP_EGENUS] = {"not_a_disk", "the patch has handles: it is not a topological disk"},
+    [AP_EFIELD_EMPTY] = {"field_no_constraint", "the direction field to smooth constrains no face"},
+    [AP_EFIELD_ZERO] = {"field_all_zero",
+                        "every constraint of the direction field is the zero vector"},
+    [AP_EFIELD_RANGE] = {"field_face_out_of_range",
+                         "a direction constraint names a face that does not exist"},
 };
 
 const char *ap_status_code(enum ap_status st)
@@ -88,4 +95,33 @@ bool ap_scheme_from_name(const char *name, enum ap_scheme *out)
 bool ap_scheme_is_anisotropic(enum ap_scheme s)
 {
     return s == AP_SCHEME_CLAMPED || s == AP_SCHEME_ANISOTROPIC || s == AP_SCHEME_CONSERVATIVE;
+}
+
+static const char *const kind_names[AP_FIELD_KIND_COUNT] = {
+    [AP_FIELD_CONSTANT] = "constant",           [AP_FIELD_RADIAL_POINT] = "radial",
+    [AP_FIELD_RADIAL_VERTEX] = "radial-vertex", [AP_FIELD_CURVATURE_MIN] = "curvature-min",
+    [AP_FIELD_CURVATURE_MAX] = "curvature-max", [AP_FIELD_FEATURE] = "feature",
+};
+
+const char *ap_field_kind_name(enum ap_field_kind k)
+{
+    return (int)k >= 0 && k < AP_FIELD_KIND_COUNT ? kind_names[k] : "unknown";
+}
+
+bool ap_field_kind_from_name(const char *name, enum ap_field_kind *out)
+{
+    for (int k = 0; k < AP_FIELD_KIND_COUNT; k++) {
+        if (name && strcmp(name, kind_names[k]) == 0) {
+            *out = (enum ap_field_kind)k;
+            return true;
+        }
+    }
+    return false;
+}
+
+void ap_field_spec_init(struct ap_field_spec *s, enum ap_field_kind kind)
+{
+    memset(s, 0, sizeof *s);
+    s->kind = kind;
+    s->quantile = AP_FIELD_FEATURE_QUANTILE;
 }
