@@ -151,7 +151,10 @@ static bool read_text(const char *text, size_t len, int nf, double *d, unsigned 
     const char *p = text, *end = text + len;
     long line = 1, n = 0;
     for (; p < end; line++) {
-        const char *nl = memchr(p, '\n', (size_t)(end - p)), *eol = nl ? nl : end;
+        const char *eol = p; /* a line ends at LF, CR or CRLF */
+        while (eol < end && *eol != '\n' && *eol != '\r')
+            eol++;
+        const char *nl = eol < end ? eol + (*eol == '\r' && eol + 1 < end && eol[1] == '\n') : NULL;
         const char *q = p;
         while (q < eol && is_sep(*q))
             q++;

@@ -6,8 +6,10 @@
  */
 #include "api/field_spec.h"
 
+#include <cjson/cJSON.h>
 #include <limits.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "api/text_scan.h"
@@ -87,5 +89,49 @@ bool api_field_spec_parse(const char *text, struct ap_field_spec *out, struct ap
         break;
     }
     *out = s;
+    return true;
+}
+
+/* Appends ":" or "," and the numbers of member `name` of obj (count of
+ * them, finite) to text; false when it is missing or not numbers. */
+static bool append_numbers(const cJSON *obj, const char *name, int count, char *text, size_t n)
+{
+    const cJSON *m = cJSON_GetObjectItemCaseSensitive(obj, name);
+    const cJSON *e = count == 1                                           ? m
+                     : cJSON_IsArray(m) && cJSON_GetArraySize(m) == count ? m->child
+                                                                          : NULL;
+    for (int i = 0; i < count; i++, e = e ? e->next : NULL) {
+        size_t len = strlen(text);
+        if (!cJSON_IsNumber(e) || !isfinite(e->valuedouble) ||
+            snprintf(text + len, n - len, "%c%.17g", i ? ',' : ':', e->valuedouble) >=
+                (int)(n - len))
+            return false;
+    }
+    return true;
+}
+
+bool api_field_spec_text_from_cjson(const cJSON *obj, char *text, size_t n, struct api_error *err)
+{
+    const cJSON *g = cJSON_GetObjectItemCaseSensitive(obj, "generator");
+    enum ap_field_kind kind;
+    if (!cJSON_IsObject(obj) || !cJSON_IsString(g) ||
+        !ap_field_kind_from_name(g->valuestring, &kind))
+        return api_fail(err, API_CODE_BAD_PARAMETER,
+                        "field: expected a generator text or {\"generator\": one of %s, ...}",
+                        API_FIELD_SPEC_FORMS);
+    snprintf(text, n, "%s", g->valuestring);
+    bool ok = true;
+    if (kind == AP_FIELD_CONSTANT || kind == AP_FIELD_RADIAL_POINT)
+        ok = append_numbers(obj, "point", 3, text, n);
+    else if (kind == AP_FIELD_RADIAL_VERTEX)
+        ok = append_numbers(obj, "vertex", 1, text, n);
+    else if (kind == AP_FIELD_FEATURE && cJSON_GetObjectItemCaseSensitive(obj, "quantile"))
+        ok = append_numbers(obj, "quantile", 1, text, n);
+    if (!ok)
+        return api_fail(err, API_CODE_BAD_PARAMETER, "field: {\"generator\": \"%s\"} needs %s",
+                        g->valuestring,
+                        kind == AP_FIELD_RADIAL_VERTEX ? "\"vertex\": ID"
+                        : kind == AP_FIELD_FEATURE     ? "\"quantile\": Q, a number"
+                                                       : "\"point\": [x, y, z]");
     return true;
 }

@@ -15,6 +15,13 @@
  * vertex id) are the core's check; the quantile's (0, 1) is checked here. */
 bool api_field_spec_parse(const char *text, struct ap_field_spec *out, struct api_error *err);
 
+/* The object form of the JSON document, {"generator": NAME, "point": [x,
+ * y, z], "vertex": ID, "quantile": Q} (members as the generator takes
+ * them), into the text form text[0, n). */
+struct cJSON;
+bool api_field_spec_text_from_cjson(const struct cJSON *obj, char *text, size_t n,
+                                    struct api_error *err);
+
 /* The accepted forms, for help texts and error details. */
 #define API_FIELD_SPEC_FORMS                                                                       \
     "constant:X,Y,Z, radial:X,Y,Z, radial-vertex:ID, curvature-min, curvature-max, feature[:Q]"

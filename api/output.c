@@ -24,8 +24,9 @@ static bool render_document(const struct api_request *r, const struct api_soluti
                             struct api_buf *out, struct api_error *err)
 {
     (void)err;
-    struct api_document d = {&s->res, s->has_approx ? &s->approx : NULL, s->approx_ms,
-                             api_request_value(r, API_P_PER_VERTEX)->flag};
+    struct api_document d = {&s->res,      s->has_approx ? &s->approx : NULL,
+                             s->approx_ms, api_request_value(r, API_P_PER_VERTEX)->flag,
+                             &s->field,    api_request_value(r, API_P_OUTPUT_FIELD)->flag};
     api_result_json(&d, out);
     return true;
 }
@@ -54,7 +55,31 @@ static bool needs_grid(const struct api_request *r, struct api_error *err)
     return true;
 }
 
-/* picture=grid draws the grid, picture=field the directions. */
+static bool needs_field(const struct api_request *r, struct api_error *err)
+{
+    if (!api_request_value(r, API_P_DIRECTIONS)->set && !r->directions &&
+        !api_request_value(r, API_P_FIELD)->set)
+        return api_fail(err, API_CODE_BAD_PARAMETER,
+                        "this answer needs a direction field (directions or field)");
+    return true;
+}
+
+/* The field used, one "x y z" line per face (a directions file). */
+static bool render_field_text(const struct api_request *r, const struct api_solution *s,
+                              struct api_buf *out, struct api_error *err)
+{
+    (void)r, (void)err;
+    for (int f = 0; f < s->mesh.nf && s->field.h; f++) {
+        const double *v = s->field.h + 3 * (size_t)f;
+        for (int k = 0; k < 3; k++) {
+            api_buf_number(out, v[k]);
+            api_buf_append(out, k < 2 ? " " : "\n", 1);
+        }
+    }
+    return true;
+}
+
+/* picture=grid draws the grid, picture=field the field. */
 static bool picture_check(const struct api_request *r, struct api_error *err)
 {
     int kind = api_request_value(r, API_P_PICTURE)->index;
@@ -74,7 +99,7 @@ static bool render_picture(const struct api_request *r, const struct api_solutio
     struct api_picture_input in;
     struct api_picture_options po;
     const struct api_value *view = api_request_value(r, API_P_PICTURE_VIEW);
-    api_picture_input_from_result(&in, &s->mesh, &s->res, r->directions);
+    api_picture_input_from_result(&in, &s->mesh, &s->res, s->field.h);
     api_picture_options_init(&po);
     po.kind = (enum api_picture_kind)api_request_value(r, API_P_PICTURE)->index;
     po.format = format;
@@ -101,13 +126,14 @@ const struct api_output_format api_output_formats[] = {
     {"json", "application/json", API_P_OUT_JSON, NULL, render_document},
     {"mesh", "model/obj", API_P_OUT_OBJ, NULL, render_mesh_obj},
     {"grid", "model/obj", API_P_OUT_GRID_OBJ, needs_grid, render_grid_obj},
+    {"field", "text/plain", API_P_OUT_FIELD, needs_field, render_field_text},
     {"picture", "image/svg+xml", API_P_OUT_SVG, picture_check, render_svg},
     {"picture", "image/png", API_P_OUT_PNG, picture_check, render_png},
 };
 const int api_output_format_count = (int)(sizeof api_output_formats / sizeof api_output_formats[0]);
 
-const char *const api_output_names[] = {"json", "obj", "mesh", "grid", "picture", NULL};
-static const char *const output_what[] = {"json", "mesh", "mesh", "grid", "picture"};
+const char *const api_output_names[] = {"json", "obj", "mesh", "grid", "field", "picture", NULL};
+static const char *const output_what[] = {"json", "mesh", "mesh", "grid", "field", "picture"};
 
 /* The media type of an Accept element, lower-cased, without parameters. */
 static const char *media_range(const char *p, char *out, size_t n)

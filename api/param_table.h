@@ -19,7 +19,24 @@ API_PARAM(CLAMP_FACTOR, .name = "clamp_factor", .type = API_T_NUMBER, .where = A
           .metavar = "K", .help = "kappa: clamped uses beta_eff = min(beta, kappa beta_max) [N]")
 API_PARAM(DIRECTIONS, .name = "directions", .type = API_T_VECTORS, .where = API_IN_ALL,
           .metavar = "FILE",
-          .help = "one x y z vector per face, in face order (its length matters, its sign not)")
+          .help = "one x y z vector per face, in face order (its length matters, its sign "
+                  "not); with smooth, '-' (or null) for a face with none")
+API_PARAM(FIELD, .name = "field", .type = API_T_FIELD, .where = API_IN_ALL, .metavar = "GEN",
+          .help = "a direction field made from the surface, instead of directions: "
+                  "constant:X,Y,Z, radial:X,Y,Z, radial-vertex:ID, curvature-min, curvature-max, "
+                  "feature[:Q] (docs/fields.md)")
+API_PARAM(SMOOTH, .name = "smooth", .type = API_T_SMOOTH, .where = API_IN_ALL, .def = "false",
+          .help = "smooth the field as a line field (Knoppel et al. 2013); given faces are hard "
+                  "constraints, directions may be sparse ('-' lines, null entries)")
+API_PARAM(SMOOTH_WEIGHT, .name = "smooth_weight", .type = API_T_NUMBER, .where = API_IN_ALL,
+          .lo = 0, .lo_open = true, .hi = INFINITY, .metavar = "W",
+          .help = "smooth with soft constraints: the given faces' weight against smoothness (1 "
+                  "counts like one neighbour, 0.01 smooths over about 10 faces)")
+API_PARAM(FIELD_SCALE, .name = "field_scale", .type = API_T_NUMBER, .where = API_IN_ALL, .lo = 0,
+          .lo_open = true, .hi = INFINITY, .def = "1", .metavar = "S",
+          .help = "multiply the field's length by S (beta_max scales as 1/S^2)")
+API_PARAM(OUTPUT_FIELD, .name = "output_field", .type = API_T_BOOL, .where = API_IN_ALL,
+          .def = "false", .help = "add the per-face field used to the document (field.vectors)")
 API_PARAM(CORNERS, .name = "corners", .type = API_T_IDS4, .where = API_IN_ALL, .metavar = "a,b,c,d",
           .help = "0-based boundary vertex ids, in boundary order, for the corners (0,0), (1,0), "
                   "(1,1), (0,1)")
@@ -60,6 +77,8 @@ API_PARAM(OUT_OBJ, .name = "out_obj", .type = API_T_TEXT, .where = API_IN_CLI, .
           .help = "write the input mesh with its UVs (vt lines, f v/vt)")
 API_PARAM(OUT_GRID_OBJ, .name = "out_grid_obj", .type = API_T_TEXT, .where = API_IN_CLI,
           .metavar = "FILE", .help = "write the remeshed grid as an OBJ quad mesh (needs --grid)")
+API_PARAM(OUT_FIELD, .name = "out_field", .type = API_T_TEXT, .where = API_IN_CLI,
+          .metavar = "FILE", .help = "write the per-face field used, one x y z line per face")
 API_PARAM(OUT_SVG, .name = "out_svg", .type = API_T_TEXT, .where = API_IN_CLI, .metavar = "FILE",
           .help = "write the picture (--picture) as SVG")
 API_PARAM(OUT_PNG, .name = "out_png", .type = API_T_TEXT, .where = API_IN_CLI, .metavar = "FILE",

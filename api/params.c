@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "api/field_spec.h"
 #include "api/output.h"
 #include "api/picture.h"
 #include "core/ap.h"
@@ -92,6 +93,12 @@ void api_param_describe(int id, struct api_buf *b)
         break;
     case API_T_IDS4:
         api_buf_puts(b, "four non-negative vertex ids \"a,b,c,d\"");
+        break;
+    case API_T_SMOOTH:
+        api_buf_puts(b, "1, true, 0 or false (JSON: true, false or {\"weight\": W})");
+        break;
+    case API_T_FIELD:
+        api_buf_puts(b, "one of " API_FIELD_SPEC_FORMS);
         break;
     default:
         api_buf_puts(b, "text");
@@ -282,7 +289,13 @@ bool api_param_parse_text(int id, const char *text, struct api_value *v, struct 
     case API_T_IDS4:
         ok = parse_ids4(text, x.ids);
         break;
-    default: /* text and data parameters keep their bytes */
+    case API_T_SMOOTH:
+        ok = parse_bool(text, &x.flag);
+        x.num = NAN;
+        break;
+    default: /* text and data parameters keep their bytes; a generator is checked first */
+        if (p->type == API_T_FIELD && !api_field_spec_parse(text, &(struct ap_field_spec){0}, err))
+            return false;
         if (!set_text(v, text, strlen(text)))
             return api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory keeping %s", p->name);
         return true;
@@ -323,6 +336,21 @@ static bool json_vec3(const cJSON *j, double v[3])
     return v[0] != 0 || v[1] != 0 || v[2] != 0;
 }
 
+/* true / false, or {"weight": W} with W a finite number > 0 (soft). */
+static bool json_smooth(const cJSON *j, struct api_value *x)
+{
+    const cJSON *w = cJSON_GetObjectItemCaseSensitive(j, "weight");
+    x->flag = cJSON_IsTrue(j) || cJSON_IsObject(j);
+    x->num = NAN;
+    if (cJSON_IsBool(j))
+        return true;
+    if (!cJSON_IsObject(j) || !cJSON_IsNumber(w) || !isfinite(w->valuedouble) ||
+        !(w->valuedouble > 0) || cJSON_GetArraySize(j) != 1)
+        return false;
+    x->num = w->valuedouble;
+    return true;
+}
+
 /* The JSON forms of the typed rows: a string for ENUM, text forms accepted
  * for GRID and IDS4, native numbers, booleans and arrays otherwise. */
 static bool parse_json_typed(const struct api_param *p, const cJSON *j, struct api_value *x)
@@ -349,6 +377,8 @@ static bool parse_json_typed(const struct api_param *p, const cJSON *j, struct a
         return json_ints(j, 2, x->ids) && in_bounds(p, x->ids[0]) && in_bounds(p, x->ids[1]);
     case API_T_IDS4:
         return cJSON_IsString(j) ? parse_ids4(j->valuestring, x->ids) : json_ints(j, 4, x->ids);
+    case API_T_SMOOTH:
+        return json_smooth(j, x);
     default:
         return false;
     }
@@ -360,7 +390,12 @@ bool api_param_parse_json(int id, const cJSON *j, struct api_value *v, struct ap
     struct api_value x = *v;
     if (cJSON_IsNull(j))
         return true; /* null: as if absent */
-    if (p->type == API_T_TEXT || p->type == API_T_OBJ) {
+    if (p->type == API_T_FIELD && cJSON_IsObject(j)) {
+        char text[256];
+        return api_field_spec_text_from_cjson(j, text, sizeof text, err) &&
+               api_param_parse_text(id, text, v, err);
+    }
+    if (p->type == API_T_TEXT || p->type == API_T_OBJ || p->type == API_T_FIELD) {
         if (!cJSON_IsString(j))
             return api_fail(err, API_CODE_BAD_PARAMETER, "%s: expected a string", p->name);
         return api_param_parse_text(id, j->valuestring, v, err);

@@ -38,6 +38,9 @@ enum api_param_type {
     API_T_GRID,    /* RxC, R and C >= .lo; JSON: [R, C] or "RxC" */
     API_T_IDS4,    /* four non-negative ids "a,b,c,d"; JSON: [a, b, c, d] or text */
     API_T_TEXT,    /* any text (a file path on the CLI, a part's bytes over HTTP) */
+    API_T_FIELD,   /* a field generator "NAME[:ARGS]" (api/field_spec.h); JSON: the text or
+                      {"generator": NAME, ...} */
+    API_T_SMOOTH,  /* a boolean; JSON: true/false or {"weight": W}, W > 0 (num; NaN if none) */
     API_T_MESH,    /* data: the mesh (JSON: an object; a part; the CLI's operand) */
     API_T_OBJ,     /* data: OBJ text in a JSON string */
     API_T_VECTORS, /* data: one [x, y, z] per face (JSON array, or text lines) */

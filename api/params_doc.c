@@ -42,7 +42,7 @@ static void cli_flag(struct api_buf *b, const struct api_param *p, size_t *col)
     api_buf_puts(b, "  --");
     for (const char *c = p->name; *c; c++)
         api_buf_append(b, *c == '_' ? "-" : c, 1);
-    if (p->type != API_T_BOOL)
+    if (p->type != API_T_BOOL && p->type != API_T_SMOOTH)
         api_buf_printf(b, " %s", p->metavar ? p->metavar : "VALUE");
     *col = b->len - start;
     if (*col + 1 < HELP_INDENT) {
@@ -68,7 +68,7 @@ void api_params_cli_help(struct api_buf *out)
             api_buf_puts(&line, "; ");
             api_param_describe(id, &line);
         }
-        if (p->def && p->type != API_T_BOOL)
+        if (p->def && p->type != API_T_BOOL && p->type != API_T_SMOOTH)
             api_buf_printf(&line, " (default %s)", p->def);
         wrap(out, line.data ? line.data : "", col);
         api_buf_free(&line);
@@ -103,6 +103,7 @@ static void text_schema(struct api_buf *b, const struct api_param *p)
         api_buf_puts(b, "\"type\":\"string\",\"pattern\":\"^[-+0-9.eE]+$\"");
         break;
     case API_T_BOOL:
+    case API_T_SMOOTH:
         api_buf_puts(b, "\"type\":\"string\",\"enum\":[\"\",\"1\",\"true\",\"0\",\"false\"]");
         break;
     case API_T_GRID:
@@ -132,6 +133,21 @@ static void json_schema(struct api_buf *b, const struct api_param *p)
         break;
     case API_T_BOOL:
         api_buf_puts(b, "\"type\":\"boolean\"");
+        break;
+    case API_T_SMOOTH:
+        api_buf_puts(b,
+                     "\"oneOf\":[{\"type\":\"boolean\"},{\"type\":\"object\","
+                     "\"required\":[\"weight\"],\"additionalProperties\":false,"
+                     "\"properties\":{\"weight\":{\"type\":\"number\",\"exclusiveMinimum\":0}}}]");
+        break;
+    case API_T_FIELD:
+        api_buf_puts(b, "\"oneOf\":[{\"type\":\"string\"},{\"type\":\"object\","
+                        "\"required\":[\"generator\"],\"properties\":{"
+                        "\"generator\":{\"type\":\"string\"},"
+                        "\"point\":{\"$ref\":\"#/components/schemas/Vec3\"},"
+                        "\"vertex\":{\"type\":\"integer\",\"minimum\":0},"
+                        "\"quantile\":{\"type\":\"number\",\"exclusiveMinimum\":0,"
+                        "\"exclusiveMaximum\":1}}}]");
         break;
     case API_T_GRID:
         api_buf_printf(b,

@@ -109,7 +109,7 @@ bool api_solve(struct api_request *r, const struct api_limits *lim, struct api_s
 {
     struct ap_error core;
     memset(s, 0, sizeof *s);
-    if (!api_request_finish(r, lim, err))
+    if (!api_request_finish(r, lim, err) || !api_field_prepare(r, &s->field, err))
         return false;
     s->mesh = api_mesh_view(&r->mesh);
     double t0 = now_seconds();
@@ -128,6 +128,7 @@ bool api_solve(struct api_request *r, const struct api_limits *lim, struct api_s
 void api_solution_free(struct api_solution *s)
 {
     ap_result_free(&s->res);
+    api_field_used_free(&s->field);
     memset(s, 0, sizeof *s);
 }
 

@@ -12,6 +12,7 @@
 
 #include "api/buf.h"
 #include "api/error.h"
+#include "api/field_stage.h"
 #include "api/part.h"
 #include "api/request.h"
 #include "core/approx.h"
@@ -27,7 +28,8 @@ enum api_body_kind {
 
 /* The solved request: what every output format is rendered from. */
 struct api_solution {
-    struct ap_mesh mesh; /* a view of the request's mesh */
+    struct ap_mesh mesh;         /* a view of the request's mesh */
+    struct api_field_used field; /* the direction field used (api/field_stage.h) */
     struct ap_result res;
     bool has_approx;         /* with a grid: how well it approximates the mesh */
     struct ap_approx approx; /* core/approx.h, relative to the bbox diagonal */

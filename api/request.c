@@ -5,6 +5,7 @@
  * document's members, the limits and the assembly of the core's options.
  */
 #include "api/request.h"
+#include "api/directions_sparse.h"
 #include "api/json.h"
 
 #include <cjson/cJSON.h>
@@ -24,6 +25,7 @@ void api_request_free(struct api_request *r)
         return;
     api_mesh_free(&r->mesh);
     free(r->directions);
+    free(r->given);
     api_values_free(r->value);
     api_request_init(r);
 }
@@ -33,6 +35,8 @@ static void drop_directions(struct api_request *r)
 {
     free(r->directions);
     r->directions = NULL;
+    free(r->given);
+    r->given = NULL;
     struct api_value *v = &r->value[API_P_DIRECTIONS];
     free(v->text);
     v->text = NULL;
@@ -96,7 +100,8 @@ static bool json_directions(struct api_request *r, const cJSON *jd, struct api_e
     if (cJSON_IsNull(jd))
         return true;
     if (r->have_mesh)
-        return api_directions_from_cjson(jd, "directions", r->mesh.nf, &r->directions, err);
+        return api_directions_sparse_from_cjson(jd, "directions", r->mesh.nf, &r->directions,
+                                                &r->given, err);
     /* No mesh yet (a multipart "params" part): keep the text for finish. */
     if (!cJSON_IsArray(jd))
         return api_fail(err, API_CODE_MALFORMED_DIRECTIONS,
@@ -170,6 +175,26 @@ static bool check_limits(const struct api_request *r, const struct api_limits *l
     return true;
 }
 
+/* Faces without a direction are constraints left out: only smoothing
+ * fills them. All given: the flags are dropped. */
+static bool sparse_allowed(struct api_request *r, struct api_error *err)
+{
+    int missing = -1;
+    for (int f = 0; f < r->mesh.nf && missing < 0; f++)
+        if (!r->given[f])
+            missing = f;
+    if (missing < 0) {
+        free(r->given);
+        r->given = NULL;
+        return true;
+    }
+    if (r->value[API_P_SMOOTH].flag || r->value[API_P_SMOOTH_WEIGHT].set)
+        return true;
+    return api_fail(err, API_CODE_MALFORMED_DIRECTIONS,
+                    "directions: face %d has none ('-' or null); a sparse field needs smooth",
+                    missing);
+}
+
 /* The core's options from the parameter values. */
 static void build_options(struct api_request *r)
 {
@@ -198,11 +223,15 @@ bool api_request_finish(struct api_request *r, const struct api_limits *lim, str
         return false;
     if (d->text) {
         double *h = NULL;
-        if (!api_directions_read(d->text, d->len, r->mesh.nf, &h, err))
+        unsigned char *given = NULL;
+        if (!api_directions_read_sparse(d->text, d->len, r->mesh.nf, &h, &given, err))
             return false;
         drop_directions(r);
         r->directions = h;
+        r->given = given;
     }
+    if (r->given && !sparse_allowed(r, err))
+        return false;
     build_options(r);
     struct ap_mesh view = api_mesh_view(&r->mesh);
     if (ap_options_check(&view, &r->opts, &core) != AP_OK)

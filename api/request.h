@@ -23,6 +23,7 @@ struct api_request {
     struct api_mesh mesh; /* owned */
     bool have_mesh;
     double *directions;                  /* owned, 3*nf once finished, or NULL */
+    unsigned char *given;                /* owned, nf flags (sparse directions), or NULL: all */
     struct api_value value[API_P_COUNT]; /* per parameter row */
     struct ap_options opts;              /* built by api_request_finish() */
 };

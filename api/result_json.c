@@ -12,6 +12,7 @@
  */
 #include "api/result_json.h"
 
+#include <limits.h>
 #include <stdint.h>
 
 static void key(struct api_buf *b, const char *k) /* ,"k": */
@@ -178,9 +179,66 @@ static void approximation(struct api_buf *out, const struct ap_approx *a)
     key(out, ",\"relative_to\":\"bbox_diagonal\"}");
 }
 
+/* Singular vertices listed in the document at most: a noisy field has one
+ * at nearly every vertex; the counts are always complete. */
+#define SINGULARITIES_LISTED 1000
+
+static void singularities(struct api_buf *out, const struct ap_field_singularities *sg)
+{
+    integer(out, ",\"singularities\":{\"count\":", sg->count);
+    num(out, ",\"index_sum\":", sg->index_sum_x2 / 2.0);
+    if (sg->boundary_sum_x2 == INT_MIN)
+        key(out, ",\"boundary_sum\":null");
+    else
+        num(out, ",\"boundary_sum\":", sg->boundary_sum_x2 / 2.0);
+    integer(out, ",\"skipped\":", sg->skipped);
+    key(out, ",\"vertices\":[");
+    for (int i = 0; i < sg->count && i < SINGULARITIES_LISTED; i++) {
+        integer(out, i ? ",{\"vertex\":" : "{\"vertex\":", sg->vertex[i]);
+        num(out, ",\"index\":", sg->index_x2[i] / 2.0);
+        key(out, "}");
+    }
+    key(out, "]}");
+}
+
+/* The direction field the core used (api/field_stage.h), or null. */
+static void field(struct api_buf *out, const struct api_document *d, size_t nf)
+{
+    const struct api_field_used *f = d->field;
+    if (!f || !f->present) {
+        key(out, "},\"field\":null");
+        return;
+    }
+    key(out, "},\"field\":{\"source\":");
+    api_buf_json_string(out, ap_field_source_name(f->rep.source));
+    key(out, ",\"generator\":");
+    if (f->generator)
+        api_buf_json_string(out, f->generator);
+    else
+        key(out, "null");
+    if (f->smoothed) {
+        key(out, f->hard ? ",\"smooth\":{\"hard\":true" : ",\"smooth\":{\"hard\":false");
+        num(out, ",\"weight\":", f->weight);
+        key(out, "}");
+    } else {
+        key(out, ",\"smooth\":null");
+    }
+    num(out, ",\"scale\":", f->scale);
+    num(out, ",\"energy_before\":", f->rep.energy_before);
+    num(out, ",\"energy_after\":", f->rep.energy_after);
+    integer(out, ",\"constrained\":", f->rep.constrained);
+    integer(out, ",\"constrained_null\":", f->rep.constrained_null);
+    singularities(out, &f->rep.singular);
+    if (d->field_vectors) {
+        key(out, ",\"vectors\":");
+        tuples(out, f->h, nf, 3);
+    }
+    key(out, "}");
+}
+
 static void solver_grid(struct api_buf *out, const struct ap_result *res, size_t ns)
 {
-    key(out, "},\"solver\":{\"name\":");
+    key(out, ",\"solver\":{\"name\":");
     api_buf_json_string(out, res->solver_name ? res->solver_name : "");
     num(out, ",\"residual\":", res->residual);
 
@@ -207,8 +265,10 @@ static void timing(struct api_buf *out, const struct api_document *d)
     num(out, ",\"weights\":", t->weights);
     num(out, ",\"solve\":", t->solve);
     num(out, ",\"remesh\":", t->remesh);
+    double field_ms = d->field && d->field->present ? d->field->ms : 0.0;
+    num(out, ",\"field\":", field_ms);
     num(out, ",\"approximation\":", d->approx ? d->approx_ms : 0.0);
-    num(out, ",\"total\":", t->total + (d->approx ? d->approx_ms : 0.0));
+    num(out, ",\"total\":", t->total + field_ms + (d->approx ? d->approx_ms : 0.0));
 }
 
 void api_result_json(const struct api_document *d, struct api_buf *out)
@@ -220,6 +280,7 @@ void api_result_json(const struct api_document *d, struct api_buf *out)
     header(out, res, nv);
     betas(out, res, nv, d->per_vertex);
     validity_and_distortion(out, res);
+    field(out, d, res->nf > 0 ? (size_t)res->nf : 0);
     solver_grid(out, res, ns);
     approximation(out, d->approx);
     timing(out, d);

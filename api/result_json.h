@@ -8,6 +8,7 @@
 #include <stdbool.h>
 
 #include "api/buf.h"
+#include "api/field_stage.h"
 #include "core/approx.h"
 #include "core/ap.h"
 
@@ -15,9 +16,11 @@
  * layer measured around it. Borrowed pointers. */
 struct api_document {
     const struct ap_result *res;
-    const struct ap_approx *approx; /* the grid's figures; NULL without a grid */
-    double approx_ms;               /* time to measure them */
-    bool per_vertex;                /* add the per-vertex β arrays */
+    const struct ap_approx *approx;     /* the grid's figures; NULL without a grid */
+    double approx_ms;                   /* time to measure them */
+    bool per_vertex;                    /* add the per-vertex β arrays */
+    const struct api_field_used *field; /* the direction field; NULL or !present: none */
+    bool field_vectors;                 /* add the field's per-face vectors */
 };
 
 void api_result_json(const struct api_document *d, struct api_buf *out);

@@ -38,7 +38,7 @@ static int one_option(int argc, char **argv, int *i, struct api_request *r)
     if (id < 0)
         return usage_error("unknown option ", a);
     const char *val = eq ? eq + 1 : NULL;
-    if (!val && api_params[id].type != API_T_BOOL) {
+    if (!val && api_params[id].type != API_T_BOOL && api_params[id].type != API_T_SMOOTH) {
         if (*i + 1 >= argc)
             return usage_error("a value is needed after ", a);
         val = argv[++*i];

@@ -29,8 +29,10 @@ static void test_output_negotiation(void)
         {3, "application/json", NULL},
         {-1, "image/png", "picture"},
         {-1, "image/svg+xml, application/json", "picture"},
-        {4, "image/*", "picture"},
-        {4, "application/json", NULL},
+        {5, "image/*", "picture"},
+        {5, "application/json", NULL},
+        {4, NULL, "field"},
+        {4, "image/*", NULL},
     };
     for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
         struct api_error e;
@@ -78,7 +80,8 @@ static void test_every_row_renders(void)
 {
     static const char body[] = "{\"mesh\": {\"vertices\": [[0,0,0],[1,0,0],[1,1,0],[0,1,0],"
                                "[0.5,0.5,0.2]], \"faces\": [[0,1,4],[1,2,4],[2,3,4],[3,0,4]]},"
-                               " \"grid\": [3, 3], \"picture_size\": 64}";
+                               " \"grid\": [3, 3], \"picture_size\": 64,"
+                               " \"directions\": [[1,0,0],[0,1,0],[1,0,0],[0,1,0]]}";
     struct api_request r;
     struct api_solution s;
     struct api_error e;

@@ -49,6 +49,7 @@ static void test_cli_help_lists_rows(void)
         size_t k = (size_t)snprintf(flag, sizeof flag, "--");
         for (const char *c = api_params[id].name; *c && k + 1 < sizeof flag; c++)
             flag[k++] = *c == '_' ? '-' : *c;
+        flag[k++] = ' '; /* "--output " is not "--output-field" */
         flag[k] = '\0';
         bool listed = strstr(b.data, flag) != NULL;
         CHECK(listed == ((api_params[id].where & API_IN_CLI) != 0), "%s: listed %d", flag, listed);
