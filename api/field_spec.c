@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "api/buf.h"
 #include "api/text_scan.h"
 
 static const char *skip_blanks(const char *p, const char *end)
@@ -100,14 +101,19 @@ static bool append_numbers(const cJSON *obj, const char *name, int count, char *
     const cJSON *e = count == 1                                           ? m
                      : cJSON_IsArray(m) && cJSON_GetArraySize(m) == count ? m->child
                                                                           : NULL;
-    for (int i = 0; i < count; i++, e = e ? e->next : NULL) {
-        size_t len = strlen(text);
-        if (!cJSON_IsNumber(e) || !isfinite(e->valuedouble) ||
-            snprintf(text + len, n - len, "%c%.17g", i ? ',' : ':', e->valuedouble) >=
-                (int)(n - len))
-            return false;
+    struct api_buf b;
+    int got = 0;
+    api_buf_init(&b);
+    api_buf_puts(&b, text);
+    for (; got < count && cJSON_IsNumber(e) && isfinite(e->valuedouble); got++, e = e->next) {
+        api_buf_append(&b, got ? "," : ":", 1);
+        api_buf_number(&b, e->valuedouble); /* the shortest form: 0.8, not 0.80000000000000004 */
     }
-    return true;
+    bool ok = got == count && b.data && !b.failed && b.len < n;
+    if (ok)
+        memcpy(text, b.data, b.len + 1);
+    api_buf_free(&b);
+    return ok;
 }
 
 bool api_field_spec_text_from_cjson(const cJSON *obj, char *text, size_t n, struct api_error *err)

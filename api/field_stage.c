@@ -115,9 +115,6 @@ static bool build(struct api_request *r, struct api_field_used *f, struct api_er
 {
     struct ap_mesh m = api_mesh_view(&r->mesh);
     bool want_smooth = r->value[API_P_SMOOTH].flag || r->value[API_P_SMOOTH_WEIGHT].set;
-    if (r->value[API_P_FIELD].set && r->directions)
-        return api_fail(err, API_CODE_BAD_PARAMETER,
-                        "give either directions or field (a generator), not both");
     if (!r->value[API_P_FIELD].set && !r->directions)
         return !want_smooth ||
                api_fail(err, API_CODE_BAD_PARAMETER, "smooth needs a field: directions or field");

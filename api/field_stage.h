@@ -26,10 +26,10 @@ struct api_field_used {
     double ms;                  /* time of the whole stage */
 };
 
-/* Builds the field of r (a finished request) into *f and points r->opts at
- * it. Errors: field and directions both given, smooth without a field
- * (bad_parameter); the core's field statuses (422), out of memory. On
- * failure *f holds nothing to free. */
+/* Builds the field of r (a finished request: api_request_finish() refuses
+ * field and directions together) into *f and points r->opts at it. Errors:
+ * smooth without a field (bad_parameter); the core's field statuses (422),
+ * out of memory. On failure *f holds nothing to free. */
 bool api_field_prepare(struct api_request *r, struct api_field_used *f, struct api_error *err);
 void api_field_used_free(struct api_field_used *f); /* idempotent */
 

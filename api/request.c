@@ -221,6 +221,9 @@ bool api_request_finish(struct api_request *r, const struct api_limits *lim, str
                         "the request has no mesh (send mesh or obj, or a mesh part)");
     if (lim && !check_limits(r, lim, err))
         return false;
+    if (r->value[API_P_FIELD].set && (d->set || r->directions))
+        return api_fail(err, API_CODE_BAD_PARAMETER,
+                        "give either directions or field (a generator), not both");
     if (d->text) {
         double *h = NULL;
         unsigned char *given = NULL;
