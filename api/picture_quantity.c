@@ -4,7 +4,7 @@
  *
  * [S01] P. Sander, J. Snyder, S. Gortler, H. Hoppe, "Texture mapping
  *       progressive meshes", SIGGRAPH 2001, §3.
- * [N]   shared/PAPER-NOTES.md, "Validity", "Ears".
+ * [N]   docs/conventions.md, "Validity", "Ears".
  *
  * A        the face's signed UV area (true area), positive counter-clockwise
  * tau      1e-10 / F; flipped A < -tau, degenerate |A| <= tau, ears apart:

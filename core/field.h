@@ -8,7 +8,7 @@
  * [R04]    S. Rusinkiewicz, "Estimating curvatures and their derivatives on
  *          triangle meshes", 3DPVT 2004.
  * [G]      I. Guskov, "An anisotropic mesh parameterization scheme", §3, Fig. 6.
- * [N]      shared/PAPER-NOTES.md "Direction field".
+ * [N]      docs/conventions.md "Direction field".
  *
  * A field h is 3*nf doubles, one 3D vector per face in the mesh's coordinates
  * ([N]: projected onto the face plane by whoever reads it). Its sign does not
