@@ -97,7 +97,8 @@ static enum ap_status measure_grid(struct api_solution *s, struct ap_error *core
     enum ap_status st = ap_approx_ref_build(&s->mesh, AP_APPROX_SAMPLES, AP_APPROX_COARSE_SAMPLES,
                                             AP_APPROX_SEED, &ref, core);
     if (st == AP_OK)
-        st = ap_approx_measure(ref, &s->res.grid, AP_APPROX_FULL, &s->approx, NULL, core);
+        st =
+            ap_approx_measure(ref, &s->res.grid, s->res.uv, AP_APPROX_FULL, &s->approx, NULL, core);
     ap_approx_ref_free(ref);
     s->has_approx = st == AP_OK;
     s->approx_ms = 1e3 * (now_seconds() - t0);

@@ -7,27 +7,36 @@
  *         one-sided distance d(p, S') = min over S' of |p - p'|, its RMS over
  *         S's area (sqrt(∫_S d² dA / |S|)) and its maximum, estimated from
  *         points sampled on S; symmetric figures are the two one-sided ones.
+ * [C77]   W. G. Cochran, "Sampling Techniques", 3rd ed. (1977): stratified
+ *         and importance-weighted samples (approx_sample.c).
  * [E05]   C. Ericson, "Real-Time Collision Detection", §5.1.5 (closest point
  *         on a triangle: point_triangle.c) and §6.3 (the BVH: bvh.c).
  *
- * M, G          original mesh, grid surface
+ * M, G          original mesh, grid surface (approx_grid.c)
  * rms, max      forward, from M to G            [ASP02] d_rms(M, G), d_max
  * rms_back ...  back, from G to M
  * scale         M's bounding-box diagonal; every figure is divided by it
+ * e(p)          |M(uv) - G(uv)| at the UV point uv of p: an upper bound of
+ *               both distances there (G(uv) is on G, M(uv) on M)
+ * J_M, J_G      area of a triangle over its UV area: dA = J duv
  *
- * Sampling (see sample_stratified): the triangles are taken in their BVH
- * order (median splits for M, the grid's recursive halving for G), so the
- * cumulative area runs through space coherently; each triangle gets a share
- * of the n points in proportion to its area (systematic rounding, no random
- * counts) and its exact area as their total weight; inside it, shifted R2
- * low-discrepancy points. Then adaptive refinement (see refine): the error
- * concentrates on small spots, so the strata holding the top of the
- * estimate get more points of the same sequence. Stratified and
- * low-discrepancy points give a far lower variance than independent points:
- * docs/approximation.md has the seed spreads behind AP_APPROX_SAMPLES.
- * Consecutive points are close in space: each query starts from the
- * previous answer (ap_bvh_nearest's hint; for the back pass, the face of M
- * under the grid cell) and prunes most of the tree.
+ * Every distance is the exact distance to the nearest triangle of the other
+ * surface (ap_bvh_nearest_from). What makes it cheap is the first candidate:
+ * for a point of M, the triangle of G over the same UV point; for a point of
+ * G, the face of M over it. Both are near the answer, so the search climbs
+ * from the candidate's leaf and prunes almost everything, and a candidate at
+ * distance zero (to round-off) is the answer at once.
+ *
+ * With M's UV (a map onto the unit square that is one to one: no face
+ * flipped), one set of points on M serves both passes: the forward distance
+ * at M(uv) and the back distance at G(uv), weighted J_G / J_M (the change of
+ * variables from G's area to M's through the common UV). The points are
+ * drawn with importance: groups of M's faces are weighted by area times
+ * (e² at a probe + a floor), e being cheap and close to both distances, so
+ * the points go where the error is (it is concentrated: on the shared
+ * meshes 5% of the vertices carry 35-80% of Σ d²). Without UV: area-uniform
+ * points on M to G, and on G's active triangles to M.
+ * docs/approximation.md has the figures.
  */
 #include "core/approx.h"
 
@@ -35,116 +44,39 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/approx_grid.h"
+#include "core/approx_sample.h"
 #include "core/bvh.h"
 
-/* A triangle's share of the samples: points first .. first+count-1, which
- * stand for `area` (the triangle's, plus that of point-less ones before it). */
-struct stratum {
-    int first, count, slot; /* slot: the triangle in the sampled surface's BVH */
-    double area, sx, sy;    /* sx, sy: the seeded shift of its R2 points */
-};
-
-/* Points on a surface, grouped by stratum. */
-struct samples {
-    int n, ns;
-    double *p;          /* 3n */
-    struct stratum *st; /* ns <= n */
-};
+#define ZERO_REL 1e-12 /* a candidate this close (relative to scale) is the answer */
 
 struct ap_approx_ref {
     const struct ap_mesh *m;
-    struct ap_bvh bvh;           /* M's faces */
-    int *slot_of_face;           /* inverse of bvh.id */
-    struct samples full, coarse; /* on M */
-    double scale;
+    struct ap_bvh bvh; /* M's faces */
+    int *slot_of_face; /* inverse of bvh.id */
+    double *cum;       /* per slot: M's area up to and including it */
+    double area, scale;
     uint64_t seed;
+    int samples, coarse_samples;
 };
 
-/* SplitMix64 (Steele, Lea, Flood, OOPSLA 2014): a stateless hash of seed and
- * index, so every sample is reproducible on its own. */
-static uint64_t mix64(uint64_t z)
-{
-    z += 0x9e3779b97f4a7c15ULL;
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-}
-
-static double unit(uint64_t *s)
-{
-    *s = mix64(*s);
-    return (double)(*s >> 11) * (1.0 / 9007199254740992.0);
-}
-
-static double tri_area(const double *c)
+static double tri_area(const double *a, const double *b, const double *c)
 {
     double u[3], v[3];
     for (int k = 0; k < 3; k++) {
-        u[k] = c[3 + k] - c[k];
-        v[k] = c[6 + k] - c[k];
+        u[k] = b[k] - a[k];
+        v[k] = c[k] - a[k];
     }
     double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2],
            z = u[0] * v[1] - u[1] * v[0];
     return 0.5 * sqrt(x * x + y * y + z * z);
 }
 
-/* Total area of the BVH's triangles (slot order). */
-static double bvh_area(const struct ap_bvh *b)
+static void corner_point(const double *p0, const double *p1, const double *p2, double x, double y,
+                         double *p)
 {
-    double a = 0.0;
-    for (int s = 0; s < b->ntri; s++)
-        a += tri_area(b->corners + 9 * (size_t)s);
-    return a;
-}
-
-/* Point (x, y) of the unit square mapped onto triangle c (9 doubles) by the
- * area-preserving fold: the half x + y > 1 is reflected onto the other. */
-static void square_to_triangle(double x, double y, const double *c, double *p)
-{
-    if (x + y > 1.0) {
-        x = 1.0 - x;
-        y = 1.0 - y;
-    }
-    for (int d = 0; d < 3; d++)
-        p[d] = c[d] + x * (c[3 + d] - c[d]) + y * (c[6 + d] - c[d]);
-}
-
-/* The i-th point of stratum t: R2 point i, shifted, folded into its triangle. */
-static void stratum_point(const struct ap_bvh *src, const struct stratum *t, int i, double *p)
-{
-    const double g = 1.32471795724474602596, a1 = 1.0 / g, a2 = 1.0 / (g * g);
-    double x = t->sx + i * a1, y = t->sy + i * a2;
-    square_to_triangle(x - floor(x), y - floor(y), src->corners + 9 * (size_t)t->slot, p);
-}
-
-/* n stratified area-uniform points on the triangles of b (total area > 0),
- * as described at the top of the file. */
-static void sample_stratified(const struct ap_bvh *b, double total, int n, uint64_t seed,
-                              struct samples *sm)
-{
-    double cum = 0.0, pending = 0.0;
-    int k = 0;
-    sm->ns = 0;
-    for (int s = 0; s < b->ntri; s++) {
-        double area = tri_area(b->corners + 9 * (size_t)s);
-        cum += area;
-        pending += area;
-        int upto = s + 1 == b->ntri ? n : (int)fmin(floor(n * (cum / total) + 0.5), (double)n);
-        if (upto <= k)
-            continue;
-        struct stratum *t = &sm->st[sm->ns++];
-        uint64_t r = seed ^ mix64((uint64_t)s);
-        t->first = k;
-        t->count = upto - k;
-        t->slot = s;
-        t->area = pending;
-        t->sx = unit(&r);
-        t->sy = unit(&r);
-        for (int i = 0; i < t->count; i++, k++)
-            stratum_point(b, t, i, sm->p + 3 * (size_t)k);
-        pending = 0.0;
-    }
-    sm->st[sm->ns - 1].area += pending; /* triangles after the n-th point */
+    for (int c = 0; c < 3; c++)
+        p[c] = p0[c] + x * (p1[c] - p0[c]) + y * (p2[c] - p0[c]);
 }
 
 static enum ap_status check_mesh(const struct ap_mesh *m, struct ap_error *err)
@@ -174,27 +106,20 @@ double ap_bbox_diagonal(const double *xyz, size_t n)
                 (hi[2] - lo[2]) * (hi[2] - lo[2]));
 }
 
-static void samples_free(struct samples *s)
+/* The slots' cumulative area, the inverse slot map; r->area, r->scale. */
+static void ref_areas(struct ap_approx_ref *r)
 {
-    free(s->p);
-    free(s->st);
-    s->p = NULL;
-    s->st = NULL;
-}
-
-/* n samples on b's triangles of total area `area` (> 0). */
-static enum ap_status samples_draw(const struct ap_bvh *b, double area, int n, uint64_t seed,
-                                   struct samples *s, struct ap_error *err)
-{
-    s->n = n;
-    s->p = malloc(3 * (size_t)n * sizeof *s->p);
-    s->st = malloc((size_t)n * sizeof *s->st);
-    if (!s->p || !s->st) {
-        samples_free(s);
-        return ap_error_set(err, AP_ENOMEM, -1, "out of memory for %d surface samples", n);
+    const struct ap_bvh *b = &r->bvh;
+    double sum = 0.0;
+    for (int s = 0; s < b->ntri; s++) {
+        const int *t = b->tri + 3 * (size_t)s;
+        sum += tri_area(b->xyz + 3 * (size_t)t[0], b->xyz + 3 * (size_t)t[1],
+                        b->xyz + 3 * (size_t)t[2]);
+        r->cum[s] = sum;
+        r->slot_of_face[b->id[s]] = s;
     }
-    sample_stratified(b, area, n, seed, s);
-    return AP_OK;
+    r->area = sum;
+    r->scale = ap_bbox_diagonal(r->m->xyz, (size_t)r->m->nv);
 }
 
 enum ap_status ap_approx_ref_build(const struct ap_mesh *m, int samples, int coarse_samples,
@@ -207,44 +132,29 @@ enum ap_status ap_approx_ref_build(const struct ap_mesh *m, int samples, int coa
         return ap_error_set(err, AP_EINVAL, -1, "approximation: %d samples, %d coarse: need >= 1",
                             samples, coarse_samples);
     struct ap_approx_ref *r = calloc(1, sizeof *r);
-    double *corners = malloc(9 * (size_t)m->nf * sizeof *corners);
-    if (!r || !corners) {
-        st = ap_error_set(err, AP_ENOMEM, -1, "out of memory for the approximation reference");
-        goto fail;
-    }
-    for (size_t f = 0; f < (size_t)m->nf; f++)
-        for (int c = 0; c < 3; c++)
-            memcpy(corners + 9 * f + 3 * c, m->xyz + 3 * (size_t)m->tri[3 * f + c],
-                   3 * sizeof(double));
-    st = ap_bvh_build(corners, m->nf, &r->bvh, err);
+    if (!r)
+        return ap_error_set(err, AP_ENOMEM, -1, "out of memory for the approximation reference");
+    r->m = m;
+    r->seed = ap_mix64(seed);
+    r->samples = samples;
+    r->coarse_samples = coarse_samples;
+    st = ap_bvh_build(m->xyz, m->tri, m->nf, &r->bvh, err);
     if (st != AP_OK)
         goto fail;
     r->slot_of_face = malloc((size_t)m->nf * sizeof *r->slot_of_face);
-    if (!r->slot_of_face) {
+    r->cum = malloc((size_t)m->nf * sizeof *r->cum);
+    if (!r->slot_of_face || !r->cum) {
         st = ap_error_set(err, AP_ENOMEM, -1, "out of memory for the approximation reference");
         goto fail;
     }
-    for (int sl = 0; sl < m->nf; sl++)
-        r->slot_of_face[r->bvh.id[sl]] = sl;
-    double area = bvh_area(&r->bvh);
-    r->scale = ap_bbox_diagonal(m->xyz, (size_t)m->nv);
-    if (!(area > 0.0) || !(r->scale > 0.0)) {
+    ref_areas(r);
+    if (!(r->area > 0.0) || !(r->scale > 0.0)) {
         st = ap_error_set(err, AP_EZEROAREA, -1, "approximation: the mesh has no area");
         goto fail;
     }
-    r->m = m;
-    r->seed = seed;
-    st = samples_draw(&r->bvh, area, samples, mix64(seed), &r->full, err);
-    if (st == AP_OK)
-        st =
-            samples_draw(&r->bvh, area, coarse_samples, mix64(seed ^ 0xc0a45eULL), &r->coarse, err);
-    if (st != AP_OK)
-        goto fail;
-    free(corners);
     *out = r;
     return AP_OK;
 fail:
-    free(corners);
     ap_approx_ref_free(r);
     return st;
 }
@@ -255,94 +165,13 @@ void ap_approx_ref_free(struct ap_approx_ref *ref)
         return;
     ap_bvh_free(&ref->bvh);
     free(ref->slot_of_face);
-    samples_free(&ref->full);
-    samples_free(&ref->coarse);
+    free(ref->cum);
     free(ref);
 }
 
 double ap_approx_ref_scale(const struct ap_approx_ref *ref)
 {
     return ref->scale;
-}
-
-struct grid_surface {
-    struct ap_bvh bvh;
-    int *hint; /* per slot: the BVH slot of M's face under the cell's corner, or NULL */
-};
-
-struct emit {
-    const struct ap_grid *g;
-    const int *slot_of_face; /* M's face -> slot in M's BVH */
-    int nf;                  /* M's faces */
-    double *corners;
-    int *hint;
-    size_t t;
-};
-
-/* Cell (i, j) as two triangles split along (j,i)-(j+1,i+1). */
-static void emit_cell(struct emit *e, int i, int j)
-{
-    size_t c = (size_t)e->g->cols, s00 = j * c + i, s01 = s00 + 1, s10 = s00 + c, s11 = s10 + 1;
-    size_t tri[2][3] = {{s00, s01, s11}, {s00, s11, s10}};
-    for (int h = 0; h < 2; h++, e->t++) {
-        for (int k = 0; k < 3; k++)
-            memcpy(e->corners + 9 * e->t + 3 * k, e->g->points + 3 * tri[h][k], 3 * sizeof(double));
-        if (e->hint) {
-            int f = e->g->face[s00];
-            e->hint[e->t] = f >= 0 && f < e->nf ? e->slot_of_face[f] : -1;
-        }
-    }
-}
-
-/* Cells [i0,i1) x [j0,j1), the longer side halved first: a space-filling
- * order of the grid, so the BVH (built in this order) follows it. */
-static void emit_cells(struct emit *e, int i0, int i1, int j0, int j1)
-{
-    if (i1 - i0 == 1 && j1 - j0 == 1) {
-        emit_cell(e, i0, j0);
-    } else if (i1 - i0 >= j1 - j0) {
-        emit_cells(e, i0, (i0 + i1) / 2, j0, j1);
-        emit_cells(e, (i0 + i1) / 2, i1, j0, j1);
-    } else {
-        emit_cells(e, i0, i1, j0, (j0 + j1) / 2);
-        emit_cells(e, i0, i1, (j0 + j1) / 2, j1);
-    }
-}
-
-/* The grid surface G: two triangles per cell; with g->face, each slot gets
- * a hint for the back queries (the face of M its corner lies on). */
-static enum ap_status grid_surface_build(const struct ap_approx_ref *ref, const struct ap_grid *g,
-                                         struct grid_surface *gs, struct ap_error *err)
-{
-    size_t nt = 2 * (size_t)(g->rows - 1) * (size_t)(g->cols - 1);
-    struct emit e = {g, ref->slot_of_face, ref->m->nf, malloc(9 * nt * sizeof(double)), NULL, 0};
-    enum ap_status st;
-    gs->hint = NULL;
-    if (g->face)
-        gs->hint = e.hint = malloc(nt * sizeof *e.hint);
-    if (!e.corners || (g->face && !e.hint)) {
-        st = ap_error_set(err, AP_ENOMEM, -1, "out of memory for a %dx%d grid's triangles", g->rows,
-                          g->cols);
-        goto fail;
-    }
-    emit_cells(&e, 0, g->cols - 1, 0, g->rows - 1);
-    st = ap_bvh_build_in_order(e.corners, (int)nt, &gs->bvh, err);
-    if (st != AP_OK)
-        goto fail;
-    free(e.corners);
-    return AP_OK;
-fail:
-    free(e.corners);
-    free(gs->hint);
-    gs->hint = NULL;
-    return st;
-}
-
-static void grid_surface_free(struct grid_surface *gs)
-{
-    ap_bvh_free(&gs->bvh);
-    free(gs->hint);
-    gs->hint = NULL;
 }
 
 static enum ap_status check_grid(const struct ap_grid *g, struct ap_error *err)
@@ -359,153 +188,340 @@ static enum ap_status check_grid(const struct ap_grid *g, struct ap_error *err)
     return AP_OK;
 }
 
-struct contribution {
-    double c; /* the stratum's estimated share of ∫ d² */
-    int t;
+/* One pass's running figures: Σ w d² and the largest d². */
+struct tally {
+    double sum, max;
 };
 
-static int cmp_contribution(const void *a, const void *b)
+static void tally_add(struct tally *t, double w, double d2)
 {
-    const struct contribution *x = a, *y = b;
-    if (x->c != y->c)
-        return x->c > y->c ? -1 : 1;
-    return x->t - y->t;
+    t->sum += w * d2;
+    t->max = d2 > t->max ? d2 : t->max;
 }
 
-/* Adaptive refinement: the error concentrates on small spots (a sharp tip
- * the grid cuts off), where a few points per triangle give a noisy integral.
- * The strata that hold the top REFINE_SHARE of the estimate (at most
- * REFINE_MAX of the points) get REFINE_FACTOR times as many points of the
- * same R2 sequence, which continues the stratum's even spread. */
-#define REFINE_SHARE  0.5
-#define REFINE_MAX    0.03125
-#define REFINE_FACTOR 8
-
-/* Σ over the strata of area·mean d², refined; *max2 grows with new points. */
-static double refine(const struct ap_bvh *target, const struct ap_bvh *src, const struct samples *s,
-                     struct contribution *c, double total, double *max2)
+/* The exact nearest from candidate h, unless h is already at zero. */
+static void nearest(const struct ap_bvh *b, const double *p, double zero2, struct ap_bvh_hit *h)
 {
-    qsort(c, (size_t)s->ns, sizeof *c, cmp_contribution);
-    double done = 0.0, sum = total, d2;
-    long budget = (long)(REFINE_MAX * s->n), hint = -1;
-    for (int r = 0; r < s->ns && done < REFINE_SHARE * total && budget > 0; r++) {
-        const struct stratum *t = &s->st[c[r].t];
-        double sum_t = c[r].c / t->area * t->count, p[3];
-        int extra = (REFINE_FACTOR - 1) * t->count;
-        for (int i = t->count; i < t->count + extra; i++) {
-            stratum_point(src, t, i, p);
-            hint = ap_bvh_nearest(target, p, (int)hint, &d2, NULL);
-            sum_t += d2;
-            *max2 = fmax(*max2, d2);
-        }
-        sum += t->area * sum_t / (t->count + extra) - c[r].c;
-        done += c[r].c;
-        budget -= t->count;
-    }
-    return sum;
+    if (h->d2 > zero2)
+        ap_bvh_nearest_from(b, p, h);
 }
 
-/* Distances of the points of s (drawn on src) to the triangles of target:
- * the area-weighted RMS and the maximum. Each query is hinted by the
- * previous answer, or by hint[slot] (a target slot near src's slot, if
- * hint is non-NULL) at the start of a stratum. c: scratch of s->ns. */
-static void distances(const struct ap_bvh *target, const struct ap_bvh *src, const int *hint_of,
-                      const struct samples *s, struct contribution *c, double *rms, double *max)
+/* What a measurement reads. */
+struct pass {
+    const struct ap_approx_ref *ref;
+    const struct ap_grid_surface *gs;
+    const double *uv; /* M's, or NULL */
+    double zero2;     /* (ZERO_REL scale)² */
+    double cell_uv;   /* UV area of one of G's triangles */
+};
+
+/* Sample (slot s, x, y) of M: the point p, its UV point uv. */
+static void point_on_m(const struct pass *ps, int s, double x, double y, double *p, double *uv)
 {
-    double total = 0.0, area = 0.0, mx = 0.0, d2;
-    int hint = -1;
-    for (int t = 0; t < s->ns; t++) {
-        const struct stratum *st = &s->st[t];
-        double sum = 0.0;
-        if (hint_of && hint_of[st->slot] >= 0)
-            hint = hint_of[st->slot];
-        for (int k = st->first; k < st->first + st->count; k++) {
-            hint = ap_bvh_nearest(target, s->p + 3 * (size_t)k, hint, &d2, NULL);
-            sum += d2;
-            mx = fmax(mx, d2);
+    const struct ap_bvh *mb = &ps->ref->bvh;
+    const int *c = mb->tri + 3 * (size_t)s;
+    corner_point(mb->xyz + 3 * (size_t)c[0], mb->xyz + 3 * (size_t)c[1], mb->xyz + 3 * (size_t)c[2],
+                 x, y, p);
+    if (uv)
+        for (int k = 0; k < 2; k++) {
+            const double *a = ps->uv + 2 * (size_t)c[0] + k, *b = ps->uv + 2 * (size_t)c[1] + k,
+                         *d = ps->uv + 2 * (size_t)c[2] + k;
+            uv[k] = *a + x * (*b - *a) + y * (*d - *a);
         }
-        c[t].c = st->area * sum / st->count;
-        c[t].t = t;
-        total += c[t].c;
-        area += st->area;
-    }
-    if (total > 0.0)
-        total = refine(target, src, s, c, total, &mx);
-    *rms = sqrt(total / area);
-    *max = sqrt(mx);
 }
 
-/* Back: samples on G measured against M; G's corners if G has no area. */
-static enum ap_status measure_back(const struct ap_approx_ref *ref, const struct grid_surface *gs,
-                                   const struct ap_grid *g, struct contribution *c, double *rms,
-                                   double *max, struct ap_error *err)
+/* M's slot s: its UV area (signed). */
+static double uv_area(const struct pass *ps, int s)
 {
-    const struct ap_bvh *gb = &gs->bvh;
-    double area = bvh_area(gb);
-    if (area > 0.0) {
-        struct samples s = {0};
-        enum ap_status st =
-            samples_draw(gb, area, ref->full.n, mix64(ref->seed ^ 0xbac4ULL), &s, err);
-        if (st != AP_OK)
-            return st;
-        distances(&ref->bvh, gb, gs->hint, &s, c, rms, max);
-        samples_free(&s);
-    } else { /* every corner at one point or on one line: the corners count alike */
-        double sum = 0.0, mx = 0.0, d2;
-        int n = g->rows * g->cols, hint = -1;
-        for (int k = 0; k < n; k++) {
-            hint = ap_bvh_nearest(&ref->bvh, g->points + 3 * (size_t)k, hint, &d2, NULL);
-            sum += d2;
-            mx = fmax(mx, d2);
-        }
-        *rms = sqrt(sum / n);
-        *max = sqrt(mx);
+    const int *c = ps->ref->bvh.tri + 3 * (size_t)s;
+    const double *a = ps->uv + 2 * (size_t)c[0], *b = ps->uv + 2 * (size_t)c[1],
+                 *d = ps->uv + 2 * (size_t)c[2];
+    return 0.5 * ((b[0] - a[0]) * (d[1] - a[1]) - (b[1] - a[1]) * (d[0] - a[0]));
+}
+
+static double slot_area(const double *cum, int s)
+{
+    return s > 0 ? cum[s] - cum[s - 1] : cum[0];
+}
+
+/* Does the UV map M one to one (every face the same way round, none flat)?
+ * Then ∫ over G's area can be taken through M's points. */
+static bool uv_one_to_one(const struct pass *ps)
+{
+    double sign = 0.0;
+    for (int s = 0; s < ps->ref->bvh.ntri; s++) {
+        double a = uv_area(ps, s);
+        if (sign == 0.0)
+            sign = a > 0.0 ? 1.0 : -1.0;
+        if (!(a * sign > 0.0))
+            return false;
     }
-    *rms /= ref->scale;
-    *max /= ref->scale;
+    return true;
+}
+
+/* e² at p (on M's slot s at UV point uv): the proxy of both distances. */
+static double proxy(const struct pass *ps, int s, double x, double y)
+{
+    double p[3], uv[2], q[3];
+    point_on_m(ps, s, x, y, p, uv);
+    ap_grid_point_at(ps->gs->g, uv[0], uv[1], q);
+    return (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+           (p[2] - q[2]) * (p[2] - q[2]);
+}
+
+/* Importance of M's groups: area times (mean e² at the middle slot's edge
+ * midpoints, where G's edges cross it + PILOT_FLOOR times the mean). The
+ * floor keeps every group drawn, so the estimate stays unbiased. */
+#define PILOT_FLOOR 0.25
+#define PILOT_EVERY 2 /* one group per this many samples, at most */
+static enum ap_status importance_build(const struct pass *ps, int n, struct ap_importance *imp,
+                                       struct ap_error *err)
+{
+    int ns = ps->ref->bvh.ntri, most = n / PILOT_EVERY > 1 ? n / PILOT_EVERY : 1,
+        per = (ns + most - 1) / most;
+    imp->group = per;
+    imp->ngroups = (ns + per - 1) / per;
+    imp->cum = malloc((size_t)imp->ngroups * sizeof *imp->cum);
+    if (!imp->cum)
+        return ap_error_set(err, AP_ENOMEM, -1, "out of memory for %d sample groups", imp->ngroups);
+    const double *cum = ps->ref->cum;
+    double sum = 0.0;
+    for (int k = 0; k < imp->ngroups; k++) { /* per group: its area, then its e² */
+        int s0 = k * per, s1 = s0 + per < ns ? s0 + per : ns, m = (s0 + s1 - 1) / 2;
+        double e2 = (proxy(ps, m, 0.5, 0.0) + proxy(ps, m, 0.5, 0.5) + proxy(ps, m, 0.0, 0.5)) / 3;
+        double a = cum[s1 - 1] - (s0 > 0 ? cum[s0 - 1] : 0.0);
+        imp->cum[k] = e2;
+        sum += a * e2;
+    }
+    double floor = PILOT_FLOOR * sum / ps->ref->area, run = 0.0;
+    if (!(floor > 0.0))
+        floor = 1.0; /* no error seen: area-uniform */
+    for (int k = 0; k < imp->ngroups; k++) {
+        int s0 = k * per, s1 = s0 + per < ns ? s0 + per : ns;
+        run += (cum[s1 - 1] - (s0 > 0 ? cum[s0 - 1] : 0.0)) * (imp->cum[k] + floor);
+        imp->cum[k] = run;
+    }
     return AP_OK;
 }
 
-/* Each vertex of M to G, relative to the diagonal. */
-static void vertex_distances(const struct ap_approx_ref *ref, const struct ap_bvh *gb, double *d)
+/* The triangle of G over the UV point, as a candidate for p. */
+static struct ap_bvh_hit uv_candidate(const struct pass *ps, int tri, const double *p)
 {
-    int hint = -1;
-    for (int v = 0; v < ref->m->nv; v++) {
-        double d2;
-        hint = ap_bvh_nearest(gb, ref->m->xyz + 3 * (size_t)v, hint, &d2, NULL);
-        d[v] = sqrt(d2) / ref->scale;
+    int slot = ps->gs->slot_of_tri[tri];
+    return (struct ap_bvh_hit){slot, ap_bvh_slot_d2(&ps->gs->bvh, slot, p)};
+}
+
+/* Both passes on the points of M drawn by sp: forward d(M(uv), G), back
+ * d(G(uv), M) weighted J_G / J_M (b NULL: forward only). */
+static void paired(const struct pass *ps, struct ap_sampler *sp, struct tally *f, struct tally *b)
+{
+    const struct ap_bvh *mb = &ps->ref->bvh, *gb = &ps->gs->bvh;
+    for (int k = 0; k < sp->n; k++) {
+        double x, y, w, p[3], uv[2], q[3];
+        int s = ap_sampler_next(sp, k, &x, &y, &w);
+        point_on_m(ps, s, x, y, p, uv);
+        int tri = ap_grid_point_at(ps->gs->g, uv[0], uv[1], q);
+        struct ap_bvh_hit h = uv_candidate(ps, tri, p);
+        nearest(gb, p, ps->zero2, &h);
+        tally_add(f, w, h.d2);
+        if (!b)
+            continue;
+        double jac = ps->gs->tri_area[ps->gs->slot_of_tri[tri]] / ps->cell_uv *
+                     fabs(uv_area(ps, s)) / slot_area(ps->ref->cum, s);
+        h = (struct ap_bvh_hit){s, ap_bvh_slot_d2(mb, s, q)};
+        nearest(mb, q, ps->zero2, &h);
+        tally_add(b, w * jac, h.d2);
     }
 }
 
+/* Forward alone, without UV: points of M to G, each search from the
+ * previous answer (the points run through space coherently). */
+static void forward_plain(const struct pass *ps, struct ap_sampler *sp, struct tally *f)
+{
+    const struct ap_bvh *gb = &ps->gs->bvh;
+    struct ap_bvh_hit prev = {-1, INFINITY};
+    for (int k = 0; k < sp->n; k++) {
+        double x, y, w, p[3];
+        int s = ap_sampler_next(sp, k, &x, &y, &w);
+        point_on_m(ps, s, x, y, p, NULL);
+        struct ap_bvh_hit h = prev;
+        if (h.slot >= 0)
+            h.d2 = ap_bvh_slot_d2(gb, h.slot, p);
+        nearest(gb, p, ps->zero2, &h);
+        tally_add(f, w, h.d2);
+        prev = h;
+    }
+}
+
+/* The face of M under the corner of G's slot s nearest to (x, y), as a
+ * candidate for p, if it beats *h. */
+static void corner_candidate(const struct pass *ps, int s, double x, double y, const double *p,
+                             struct ap_bvh_hit *h)
+{
+    const struct ap_grid *g = ps->gs->g;
+    if (!g->face)
+        return;
+    const int *c = ps->gs->bvh.tri + 3 * (size_t)s;
+    int k = 1 - x - y >= (x > y ? x : y) ? 0 : x >= y ? 1 : 2, f = g->face[c[k]];
+    if (f < 0 || f >= ps->ref->m->nf)
+        return;
+    int slot = ps->ref->slot_of_face[f];
+    if (slot == h->slot)
+        return;
+    double d2 = ap_bvh_slot_d2(&ps->ref->bvh, slot, p);
+    if (d2 < h->d2)
+        *h = (struct ap_bvh_hit){slot, d2};
+}
+
+/* Back alone: n points on G's active triangles, each to M. */
+static void back_plain(const struct pass *ps, int n, struct tally *t)
+{
+    const struct ap_bvh *gb = &ps->gs->bvh, *mb = &ps->ref->bvh;
+    struct ap_importance uniform = {1, gb->ntri, ps->gs->cum_active};
+    struct ap_sampler sp;
+    ap_sampler_init(&sp, &uniform, ps->gs->cum_active, gb->ntri, n,
+                    ap_mix64(ps->ref->seed ^ 0xbac4ULL));
+    struct ap_bvh_hit prev = {-1, INFINITY};
+    for (int k = 0; k < n; k++) {
+        double x, y, w, p[3];
+        int s = ap_sampler_next(&sp, k, &x, &y, &w);
+        const int *c = gb->tri + 3 * (size_t)s;
+        corner_point(gb->xyz + 3 * (size_t)c[0], gb->xyz + 3 * (size_t)c[1],
+                     gb->xyz + 3 * (size_t)c[2], x, y, p);
+        struct ap_bvh_hit h = prev;
+        if (h.slot >= 0)
+            h.d2 = ap_bvh_slot_d2(mb, h.slot, p);
+        corner_candidate(ps, s, x, y, p, &h);
+        nearest(mb, p, ps->zero2, &h);
+        tally_add(t, w, h.d2);
+        prev = h;
+    }
+}
+
+/* Back when G has no area (every sample at one point or on one line): its
+ * samples count alike (weight 1; the caller divides by their number). */
+static void back_corners(const struct pass *ps, struct tally *t)
+{
+    const struct ap_grid *g = ps->gs->g;
+    int n = g->rows * g->cols, hint = -1;
+    for (int k = 0; k < n; k++) {
+        double d2;
+        hint = ap_bvh_nearest(&ps->ref->bvh, g->points + 3 * (size_t)k, hint, &d2);
+        tally_add(t, 1.0, d2);
+    }
+}
+
+/* Each vertex of M to G, relative to the diagonal. */
+static void vertex_distances(const struct pass *ps, double *d)
+{
+    const struct ap_mesh *m = ps->ref->m;
+    const struct ap_bvh *gb = &ps->gs->bvh;
+    struct ap_bvh_hit h = {-1, INFINITY};
+    for (int v = 0; v < m->nv; v++) {
+        const double *p = m->xyz + 3 * (size_t)v;
+        if (ps->uv)
+            h = uv_candidate(
+                ps,
+                ap_grid_point_at(ps->gs->g, ps->uv[2 * (size_t)v], ps->uv[2 * (size_t)v + 1], NULL),
+                p);
+        else if (h.slot >= 0)
+            h.d2 = ap_bvh_slot_d2(gb, h.slot, p);
+        nearest(gb, p, ps->zero2, &h);
+        d[v] = sqrt(h.d2) / ps->ref->scale;
+    }
+}
+
+/* Points on M for a grid of side n (max(rows, cols)): base for n <= 32,
+ * base n / 32 above, at most COUNT_GROWTH base. A finer grid's error sits
+ * in more, smaller spots, so at a fixed count the spread of the estimate
+ * grows with n; this keeps its relative standard deviation under 1% on the
+ * shared and generated meshes at AP_APPROX_SAMPLES (docs/approximation.md).
+ * sample_count then adds enough that about that many land off G's inactive
+ * part (on it both distances are zero and cost next to nothing), at most
+ * FORWARD_CAP times as many. */
+#define COUNT_GROWTH 4
+#define FORWARD_CAP  16
+static int base_count(const struct pass *ps, int base)
+{
+    const struct ap_grid *g = ps->gs->g;
+    double side = g->rows > g->cols ? g->rows : g->cols, f = side / 32.0;
+    f = f < 1.0 ? 1.0 : f > COUNT_GROWTH ? COUNT_GROWTH : f;
+    double n = ceil(base * f);
+    return n > 1e9 ? 1000000000 : (int)n;
+}
+
+static int sample_count(const struct pass *ps, int want)
+{
+    double zero = ps->gs->area - ps->gs->active; /* M's area covered by inactive triangles */
+    double share = (ps->ref->area - zero) / ps->ref->area;
+    double n = share > 1.0 / FORWARD_CAP ? want / share : want * FORWARD_CAP;
+    return n > 1e9 ? 1000000000 : (int)ceil(n);
+}
+
+/* Forward (and, full, back) figures of grid surface ps->gs. */
+static enum ap_status measure(const struct pass *ps, bool full, int want, struct ap_approx *a,
+                              struct ap_error *err)
+{
+    const struct ap_approx_ref *ref = ps->ref;
+    struct ap_importance imp = {1, ref->bvh.ntri, NULL};
+    struct tally f = {0, 0}, b = {0, 0};
+    struct ap_sampler sp;
+    int n = sample_count(ps, want);
+    bool pair = full && ps->uv && uv_one_to_one(ps);
+    if (ps->uv) {
+        enum ap_status st = importance_build(ps, n, &imp, err);
+        if (st != AP_OK)
+            return st;
+    }
+    ap_sampler_init(&sp, &imp, ref->cum, ref->bvh.ntri, n, ref->seed);
+    if (ps->uv)
+        paired(ps, &sp, &f, pair ? &b : NULL);
+    else
+        forward_plain(ps, &sp, &f);
+    free(imp.cum);
+    a->rms = sqrt(f.sum / ref->area) / ref->scale;
+    a->max = sqrt(f.max) / ref->scale;
+    if (!full)
+        return AP_OK;
+    double area = ps->gs->area;
+    if (pair && area > 0.0) {
+        a->rms_back = sqrt(b.sum / area);
+    } else if (ps->gs->active > 0.0) {
+        back_plain(ps, want, &b);
+        a->rms_back = sqrt(b.sum / area);
+    } else if (!(area > 0.0)) {
+        back_corners(ps, &b);
+        a->rms_back = sqrt(b.sum / ((double)ps->gs->g->rows * ps->gs->g->cols));
+    } else {
+        a->rms_back = 0.0; /* every triangle lies on M */
+    }
+    a->rms_back /= ref->scale;
+    a->max_back = sqrt(b.max) / ref->scale;
+    return AP_OK;
+}
+
 enum ap_status ap_approx_measure(const struct ap_approx_ref *ref, const struct ap_grid *g,
-                                 enum ap_approx_mode mode, struct ap_approx *out,
+                                 const double *uv, enum ap_approx_mode mode, struct ap_approx *out,
                                  double *vertex_dist, struct ap_error *err)
 {
-    struct grid_surface gs;
-    struct ap_approx a = {NAN, NAN, NAN, NAN};
     if (!ref || !out)
         return ap_error_set(err, AP_EINVAL, -1, "approximation: no reference or no output");
     enum ap_status st = check_grid(g, err);
     if (st != AP_OK)
         return st;
-    struct contribution *c = malloc((size_t)ref->full.n * sizeof *c);
-    if (!c)
-        return ap_error_set(err, AP_ENOMEM, -1, "out of memory for %d samples", ref->full.n);
-    st = grid_surface_build(ref, g, &gs, err);
+    struct ap_grid_surface gs;
+    st = ap_grid_surface_build(g, ref->m, &gs, err);
     if (st != AP_OK)
-        goto free_c;
-    const struct samples *s = mode == AP_APPROX_COARSE ? &ref->coarse : &ref->full;
-    distances(&gs.bvh, &ref->bvh, NULL, s, c, &a.rms, &a.max);
-    a.rms /= ref->scale;
-    a.max /= ref->scale;
-    if (mode == AP_APPROX_FULL)
-        st = measure_back(ref, &gs, g, c, &a.rms_back, &a.max_back, err);
+        return st;
+    struct pass ps = {ref, &gs, uv, ZERO_REL * ZERO_REL * ref->scale * ref->scale,
+                      0.5 / ((double)(g->rows - 1) * (g->cols - 1))};
+    struct ap_approx a = {NAN, NAN, NAN, NAN};
+    bool full = mode == AP_APPROX_FULL;
+    st = measure(&ps, full, base_count(&ps, full ? ref->samples : ref->coarse_samples), &a, err);
     if (st == AP_OK && vertex_dist)
-        vertex_distances(ref, &gs.bvh, vertex_dist);
-    grid_surface_free(&gs);
+        vertex_distances(&ps, vertex_dist);
+    ap_grid_surface_free(&gs);
     if (st == AP_OK)
         *out = a;
-free_c:
-    free(c);
     return st;
 }

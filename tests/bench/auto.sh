@@ -2,7 +2,7 @@
 # tests/bench/auto.sh -- issue 10's benchmark, called by run.sh: the `auto`
 # table (isotropic vs auto forward RMS on every shared mesh and the generated
 # feature patches, grids 32x32 and 64x64) and the cost of the approximation
-# figures next to one solve at about 100k vertices. Writes nothing into the
+# figures next to the solve (tests/bench/approx.sh). Writes nothing into the
 # tree. Environment: BUILD (build), AP_MESHES, BENCH_GRIDS ("32 64").
 BUILD=${BUILD:-build}
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -16,6 +16,4 @@ tmp=$(mktemp -d /tmp/anisoparam-auto.XXXXXX) || exit 1
 trap 'rm -rf "$tmp"' EXIT
 echo "== auto: isotropic vs auto forward RMS (relative to the bbox diagonal)"
 "$AUTO" || exit 1
-echo "== approximation cost at ~100k vertices"
-"$GEN" disk 100000 "$tmp/d.obj" "$tmp/d.txt" >/dev/null || exit 1
-"$AUTO" cost "$tmp/d.obj"
+"$root/tests/bench/approx.sh"

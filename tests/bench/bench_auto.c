@@ -71,8 +71,8 @@ static enum ap_status solve_measure(struct ctx *c, const double *dirs, double be
     if (!dirs)
         c->solve_ms = now_ms() - t0;
     struct ap_approx a;
-    st = ap_approx_measure(c->ref, &res.grid, coarse ? AP_APPROX_COARSE : AP_APPROX_FULL, &a,
-                           vertex_dist, err);
+    st = ap_approx_measure(c->ref, &res.grid, res.uv, coarse ? AP_APPROX_COARSE : AP_APPROX_FULL,
+                           &a, vertex_dist, err);
     if (st == AP_OK && res.validity.flipped > 0)
         a.rms = INFINITY; /* never acceptable: not a bijection */
     ap_result_free(&res);
@@ -267,11 +267,11 @@ static int run_cost(const char *path)
             struct ap_approx a;
             t[0][r] = res.ms.solve;
             double t1 = now_ms();
-            ap_approx_measure(ref, &res.grid, AP_APPROX_COARSE, &a, NULL, &err);
+            ap_approx_measure(ref, &res.grid, res.uv, AP_APPROX_COARSE, &a, NULL, &err);
             double t2 = now_ms();
-            ap_approx_measure(ref, &res.grid, AP_APPROX_FULL, &a, NULL, &err);
+            ap_approx_measure(ref, &res.grid, res.uv, AP_APPROX_FULL, &a, NULL, &err);
             double t3 = now_ms();
-            ap_approx_measure(ref, &res.grid, AP_APPROX_COARSE, &a, vd, &err);
+            ap_approx_measure(ref, &res.grid, res.uv, AP_APPROX_COARSE, &a, vd, &err);
             t[1][r] = t2 - t1;
             t[2][r] = t3 - t2;
             t[3][r] = now_ms() - t3 - t[1][r];

@@ -609,7 +609,7 @@ static void test_api_persistent(void)
 /* The approximation figures and the error field (issue 10): the reference,
  * one full measurement with vertex distances, and the field, each failing
  * allocation k in turn; AP_ENOMEM, outputs untouched, nothing leaks. */
-static enum ap_status approx_chain(const struct ap_mesh *m, const struct ap_grid *g, double *vd,
+static enum ap_status approx_chain(const struct ap_mesh *m, const struct ap_result *res, double *vd,
                                    double *dens, double *h, struct ap_approx *a,
                                    struct ap_error *err)
 {
@@ -617,7 +617,7 @@ static enum ap_status approx_chain(const struct ap_mesh *m, const struct ap_grid
     enum ap_status st = ap_approx_ref_build(m, 500, 100, 1, &r, err);
     if (st != AP_OK)
         return st;
-    st = ap_approx_measure(r, g, AP_APPROX_FULL, a, vd, err);
+    st = ap_approx_measure(r, &res->grid, res->uv, AP_APPROX_FULL, a, vd, err);
     ap_approx_ref_free(r);
     if (st != AP_OK)
         return st;
@@ -640,12 +640,12 @@ static void test_approx_chain(void)
     double *vd = malloc(sizeof(double) * tm.nv), *dens = malloc(sizeof(double) * tm.nf),
            *h = malloc(sizeof(double) * 3 * tm.nf);
     struct ap_approx a;
-    CHECK(approx_chain(&m, &res.grid, vd, dens, h, &a, &err) == AP_OK, "%s", err.detail);
+    CHECK(approx_chain(&m, &res, vd, dens, h, &a, &err) == AP_OK, "%s", err.detail);
     int enomem = 0;
     for (long k = 1; k < 100000; k++) {
         struct ap_approx b = {-1, -1, -1, -1};
         arm(k, false);
-        enum ap_status st = approx_chain(&m, &res.grid, vd, dens, h, &b, &err);
+        enum ap_status st = approx_chain(&m, &res, vd, dens, h, &b, &err);
         long leaked = live_now();
         bool hit = injected;
         disarm();

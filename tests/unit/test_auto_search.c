@@ -163,8 +163,8 @@ static enum ap_status real_eval(void *vc, const struct ap_auto_point *p, bool co
         return st;
     double *vd = p->beta == 0.0 ? malloc(sizeof(double) * (size_t)r->m->nv) : NULL;
     struct ap_approx a;
-    st = ap_approx_measure(r->ref, &res.grid, coarse ? AP_APPROX_COARSE : AP_APPROX_FULL, &a, vd,
-                           err);
+    st = ap_approx_measure(r->ref, &res.grid, res.uv, coarse ? AP_APPROX_COARSE : AP_APPROX_FULL,
+                           &a, vd, err);
     if (st == AP_OK && vd)
         ap_face_error_density(r->m, vd, r->density);
     free(vd);
