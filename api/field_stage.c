@@ -89,8 +89,7 @@ static bool describe(const struct ap_mesh *m, struct api_field_used *f, struct a
         f->rep.constrained++;
         f->rep.constrained_null += v[0] == 0 && v[1] == 0 && v[2] == 0;
     }
-    if (ap_field_energy(m, f->h, &f->rep.energy_before, &core) != AP_OK ||
-        ap_field_singularities(m, f->h, &f->rep.singular, &core) != AP_OK)
+    if (ap_field_measure(m, f->h, &f->rep.energy_before, &f->rep.singular, &core) != AP_OK)
         return api_fail_core(err, &core);
     f->rep.energy_after = f->rep.energy_before;
     return true;

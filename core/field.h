@@ -62,6 +62,12 @@ void ap_field_singularities_free(struct ap_field_singularities *s); /* NULL-safe
 enum ap_status ap_field_energy(const struct ap_mesh *m, const double *h, double *energy,
                                struct ap_error *err);
 
+/* Both of the above in one pass over the mesh (either pointer may be NULL):
+ * the energy into *energy and the singularities into *sing, which then owns
+ * its arrays. On failure neither is written. */
+enum ap_status ap_field_measure(const struct ap_mesh *m, const double *h, double *energy,
+                                struct ap_field_singularities *sing, struct ap_error *err);
+
 /* ------------------------------------------------------------ smoothing */
 
 enum ap_field_source { AP_FIELD_SOURCE_GIVEN, AP_FIELD_SOURCE_GENERATED, AP_FIELD_SOURCE_SMOOTHED };

@@ -241,9 +241,8 @@ cleanup_graph:
     return st;
 }
 
-/* ap_field_energy (sing NULL) or ap_field_singularities (energy NULL) of h. */
-static enum ap_status measure(const struct ap_mesh *m, const double *h, double *energy,
-                              struct ap_field_singularities *sing, struct ap_error *err)
+enum ap_status ap_field_measure(const struct ap_mesh *m, const double *h, double *energy,
+                                struct ap_field_singularities *sing, struct ap_error *err)
 {
     struct ap_topology t;
     struct ap_face_graph g;
@@ -256,9 +255,11 @@ static enum ap_status measure(const struct ap_mesh *m, const double *h, double *
     unsigned char *has = malloc(nf);
     if (!z || !len || !has)
         st = ap_error_set(err, AP_ENOMEM, -1, "out of memory measuring the field");
-    else if ((st = read_field(&g, h, NULL, z, len, has, err)) == AP_OK && energy)
+    else
+        st = read_field(&g, h, NULL, z, len, has, err);
+    if (st == AP_OK && energy)
         *energy = ap_line_energy(&g, z, has);
-    else if (st == AP_OK)
+    if (st == AP_OK && sing)
         st = ap_field_index_compute(m, &t, &g, z, has, sing, err);
     free(z);
     free(len);
@@ -271,11 +272,11 @@ static enum ap_status measure(const struct ap_mesh *m, const double *h, double *
 enum ap_status ap_field_energy(const struct ap_mesh *m, const double *h, double *energy,
                                struct ap_error *err)
 {
-    return measure(m, h, energy, NULL, err);
+    return ap_field_measure(m, h, energy, NULL, err);
 }
 
 enum ap_status ap_field_singularities(const struct ap_mesh *m, const double *h,
                                       struct ap_field_singularities *out, struct ap_error *err)
 {
-    return measure(m, h, NULL, out, err);
+    return ap_field_measure(m, h, NULL, out, err);
 }
