@@ -91,6 +91,18 @@ bool ap_scheme_is_anisotropic(enum ap_scheme s);
 
 #define AP_DEFAULT_CLAMP_FACTOR 0.9
 
+/* Which linear solver runs. AUTO picks by size (docs/PERF.md); the others
+ * force one path, for tests and benchmarks. */
+enum ap_solver_choice {
+    AP_SOLVER_AUTO = 0,
+    AP_SOLVER_KLU,     /* sparse LU, AMD ordering */
+    AP_SOLVER_UMFPACK, /* multifrontal LU, AMD ordering */
+    AP_SOLVER_AMG,     /* BiCGStab with a classical AMG V-cycle */
+    AP_SOLVER_CHOICE_COUNT
+};
+
+struct ap_exec; /* core/exec.h: threads the caller lends the core */
+
 struct ap_options {
     enum ap_scheme scheme;
     double beta;              /* >= 0 */
@@ -99,10 +111,12 @@ struct ap_options {
     bool has_corners;
     int corners[4];           /* boundary vertex ids in loop order */
     int grid_rows, grid_cols; /* remeshed grid size; 0 = no grid */
+    enum ap_solver_choice solver;
+    const struct ap_exec *exec; /* borrowed; NULL = serial */
 };
 
 /* Fills o with the defaults: clamped, beta 0, kappa 0.9, no field, default
- * corners, no grid. */
+ * corners, no grid, automatic solver, serial. */
 void ap_options_init(struct ap_options *o);
 
 /* Summary of a set of per-vertex values over the finite ones. */
@@ -159,8 +173,9 @@ struct ap_result {
     int negative_weights; /* interior vertices with some alpha <= 0 */
     struct ap_validity validity;
     struct ap_distortion distortion;
-    const char *solver_name; /* static string */
+    const char *solver_name; /* static string: the solver that ran */
     double residual;         /* relative residual ||Ax-b||/||b||, worst of u, v */
+    int solver_iterations;   /* Krylov iterations, worst of u, v; 0 for a direct solve */
     struct ap_grid grid;     /* rows == 0 when no grid was asked for */
     struct ap_timing ms;
 };

@@ -17,6 +17,12 @@
  * mu97        Σ_k μ^k, μ^k the barycentric coordinates of ξ(v̄) in
  *             (ξ_k, ξ_l, ξ_{l+1}): Floater's 1997 average              [F97], [N]
  * beta_max    min_s A_iso_s / (-A_stretch_s) over A_stretch_s < 0    [G §3.2]
+ * A, B        the β-independent terms a scheme keeps: α = (A + β_eff B) / Σ
+ *
+ * The work is split in two so that a β sweep computes the terms once
+ * (ring_terms: polar map, Δ² and stretch terms, β_max) and only combines
+ * them per β (ring_combine). The mesh-level loops run in chunks of vertices
+ * on the caller's executor.
  */
 #include "core/weights.h"
 
@@ -24,6 +30,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/exec.h"
 #include "core/polar_map.h"
 #include "core/stencil.h"
 
@@ -157,64 +164,264 @@ static void normalize(const double *A, const double *B, double beta, int n, doub
         alpha[s] /= sum;
 }
 
-enum ap_status ap_ring_weights(const struct ap_ring *r, enum ap_scheme s, double beta, double kappa,
-                               struct ap_ring_work *w, struct ap_ring_weights *out)
+bool ap_scheme_uses_stretch(enum ap_scheme s)
+{
+    return s == AP_SCHEME_ANISOTROPIC || s == AP_SCHEME_CLAMPED || s == AP_SCHEME_CONSERVATIVE;
+}
+
+/* The β-independent terms of one ring under scheme s into A (and B for the
+ * schemes with a stretch term) and *beta_max. keep_A: A already holds this
+ * ring's A_iso (a stretch scheme with a new field), so the Δ² stencils are
+ * not recomputed. */
+static enum ap_status ring_terms(const struct ap_ring *r, enum ap_scheme s, bool keep_A,
+                                 struct ap_ring_work *w, double *A, double *B, double *beta_max)
 {
     int n = r->n;
     double *xi = w->buf, *phi = xi + 2 * n, *A_iso = phi + n, *mu97 = A_iso + n;
     double *A_st = mu97 + n, *A_cons = A_st + n;
-    double widest;
-    bool has_field;
 
     if (n > w->cap)
         return AP_EINVAL;
-    widest = ap_polar_map(n, r->xc, r->x, xi, phi);
+    double widest = ap_polar_map(n, r->xc, r->x, xi, phi);
     /* A sector of π or more leaves ξ(v̄) outside the ring polygon: no
      * Floater stencil exists (and l(k) would coincide with k). */
     if (!(widest < AP_PI - 2.0 * RAY_THROUGH_VERTEX)) {
         if (s != AP_SCHEME_UNIFORM)
             return AP_EPOLAR;
         for (int k = 0; k < n; k++)
-            out->alpha[k] = 1.0 / n;
-        out->beta_max = NAN;
-        out->beta_eff = 0.0;
+            A[k] = 1.0;
+        *beta_max = NAN;
         return AP_OK;
     }
-
     memset(A_iso, 0, 4 * (size_t)n * sizeof *A_iso);
-    floater_terms(xi, phi, n, A_iso, mu97);
-    has_field = r->h && stretch_terms(r, xi, A_st, A_cons);
-    out->beta_max = has_field ? beta_max_of(A_iso, A_st, n) : INFINITY;
+    if (keep_A)
+        memcpy(A_iso, A, (size_t)n * sizeof *A);
+    else
+        floater_terms(xi, phi, n, A_iso, mu97);
+    bool has_field = r->h && stretch_terms(r, xi, A_st, A_cons);
+    *beta_max = has_field ? beta_max_of(A_iso, A_st, n) : INFINITY;
 
+    const double *keep = s == AP_SCHEME_FLOATER1997 ? mu97 : A_iso;
+    for (int k = 0; k < n; k++)
+        A[k] =
+            s == AP_SCHEME_UNIFORM ? 1.0 : keep[k]; /* [G §2.3] the umbrella: n f(v̄) = Σ f(v_i) */
+    if (ap_scheme_uses_stretch(s))
+        memcpy(B, s == AP_SCHEME_CONSERVATIVE ? A_cons : A_st, (size_t)n * sizeof *B);
+    return AP_OK;
+}
+
+/* α and β_eff of one ring from its terms [G §2.3-3.2], [F97]. */
+static double ring_combine(enum ap_scheme s, int n, const double *A, const double *B,
+                           double beta_max, double beta, double kappa, double *alpha)
+{
     switch (s) {
-    case AP_SCHEME_UNIFORM: /* [G §2.3] example: n f(v̄) = Σ f(v_i) */
-        for (int k = 0; k < n; k++)
-            out->alpha[k] = 1.0 / n;
-        out->beta_eff = 0.0;
-        break;
-    case AP_SCHEME_FLOATER1997: /* [F97]: α = (1/n) Σ_k μ^k */
-        normalize(mu97, NULL, 0.0, n, out->alpha);
-        out->beta_eff = 0.0;
-        break;
-    case AP_SCHEME_FLOATER: /* [G eq. 3] */
-        normalize(A_iso, NULL, 0.0, n, out->alpha);
-        out->beta_eff = 0.0;
-        break;
-    case AP_SCHEME_ANISOTROPIC: /* [G §3.1]: A_iso + β A_stretch, unclamped */
-        normalize(A_iso, A_st, beta, n, out->alpha);
-        out->beta_eff = beta;
-        break;
-    case AP_SCHEME_CLAMPED: /* [G §3.2]: β_eff = min(β, κ β_max), [N] */
-        out->beta_eff = fmin(beta, kappa * out->beta_max);
-        normalize(A_iso, A_st, out->beta_eff, n, out->alpha);
-        break;
+    case AP_SCHEME_ANISOTROPIC:  /* [G §3.1]: A_iso + β A_stretch, unclamped */
     case AP_SCHEME_CONSERVATIVE: /* [G §3.2]: split corners only, any β */
-        normalize(A_iso, A_cons, beta, n, out->alpha);
-        out->beta_eff = beta;
-        break;
-    default:
-        return AP_EINVAL;
+        normalize(A, B, beta, n, alpha);
+        return beta;
+    case AP_SCHEME_CLAMPED: { /* [G §3.2]: β_eff = min(β, κ β_max), [N] */
+        double beta_eff = fmin(beta, kappa * beta_max);
+        normalize(A, B, beta_eff, n, alpha);
+        return beta_eff;
     }
+    default: /* uniform, [F97] (1/n) Σ_k μ^k, [G eq. 3] A_iso: no β */
+        normalize(A, NULL, 0.0, n, alpha);
+        return 0.0;
+    }
+}
+
+enum ap_status ap_ring_weights(const struct ap_ring *r, enum ap_scheme s, double beta, double kappa,
+                               struct ap_ring_work *w, struct ap_ring_weights *out)
+{
+    int n = r->n;
+    if ((int)s < 0 || s >= AP_SCHEME_COUNT || n > w->cap)
+        return AP_EINVAL;
+    /* A and B after the kernel's 7n doubles of AP_RING_WORK_DOUBLES. */
+    double *A = w->buf + 7 * (size_t)n, *B = A + n;
+    enum ap_status st = ring_terms(r, s, false, w, A, B, &out->beta_max);
+    if (st != AP_OK)
+        return st;
+    out->beta_eff = ring_combine(s, n, A, B, out->beta_max, beta, kappa, out->alpha);
+    return AP_OK;
+}
+
+/* ---------------------------------------------------------------- mesh */
+
+#define CHUNK_MIN_VERTICES 4096 /* below this a chunk costs more than it saves */
+
+/* Chunks of vertices for nv on ex: one on a single worker. */
+static int chunk_count(const struct ap_exec *ex, int nv)
+{
+    int workers = ap_exec_workers(ex);
+    if (workers <= 1)
+        return 1;
+    int chunks = nv / CHUNK_MIN_VERTICES;
+    if (chunks > 4 * workers)
+        chunks = 4 * workers; /* a few per worker evens out uneven chunks */
+    return chunks < 1 ? 1 : chunks;
+}
+
+struct terms_job {
+    const struct ap_mesh *m;
+    const struct ap_topology *t;
+    const double *directions;
+    enum ap_scheme s;
+    bool keep_A;
+    struct ap_mesh_terms *out;
+    int chunks, cap;
+    enum ap_status *st; /* per chunk */
+    int *bad;           /* per chunk: the failing vertex */
+};
+
+static void terms_chunk(void *arg, int c)
+{
+    struct terms_job *job = arg;
+    const struct ap_mesh *m = job->m;
+    const struct ap_topology *t = job->t;
+    int v0 = (int)((long long)m->nv * c / job->chunks);
+    int v1 = (int)((long long)m->nv * (c + 1) / job->chunks);
+    double *x = malloc(3 * (size_t)job->cap * sizeof *x);
+    double *h = malloc(3 * (size_t)job->cap * sizeof *h);
+    struct ap_ring_work work = {job->cap, malloc(AP_RING_WORK_DOUBLES(job->cap) * sizeof(double))};
+
+    job->st[c] = AP_ENOMEM;
+    job->bad[c] = -1;
+    if (!x || !h || !work.buf)
+        goto free_scratch;
+    job->st[c] = AP_OK;
+    for (int v = v0; v < v1; v++) {
+        int j0 = t->ring_start[v], n = t->ring_start[v + 1] - j0;
+        struct ap_ring ring = {n, m->xyz + 3 * (size_t)v, x, job->directions ? h : NULL};
+        if (t->is_boundary[v]) {
+            job->out->beta_max[v] = NAN;
+            continue;
+        }
+        for (int k = 0; k < n; k++) {
+            memcpy(x + 3 * k, m->xyz + 3 * (size_t)t->ring_vert[j0 + k], 3 * sizeof *x);
+            if (job->directions)
+                memcpy(h + 3 * k, job->directions + 3 * (size_t)t->ring_face[j0 + k],
+                       3 * sizeof *h);
+        }
+        enum ap_status st =
+            ring_terms(&ring, job->s, job->keep_A, &work, job->out->A + j0,
+                       job->out->B ? job->out->B + j0 : NULL, &job->out->beta_max[v]);
+        if (st != AP_OK) {
+            job->st[c] = st;
+            job->bad[c] = v;
+            break;
+        }
+    }
+free_scratch:
+    free(work.buf);
+    free(h);
+    free(x);
+}
+
+static int max_valence(const struct ap_topology *t)
+{
+    int cap = 3;
+    for (int v = 0; v < t->nv; v++)
+        if (t->ring_start[v + 1] - t->ring_start[v] > cap)
+            cap = t->ring_start[v + 1] - t->ring_start[v];
+    return cap;
+}
+
+/* Runs terms_chunk over the mesh; the first failing vertex (lowest id) names
+ * the error, as a serial loop would. */
+static enum ap_status run_terms(struct terms_job *job, const struct ap_exec *ex,
+                                struct ap_error *err)
+{
+    enum ap_status st = AP_OK;
+    job->cap = max_valence(job->t);
+    job->chunks = chunk_count(ex, job->m->nv);
+    job->st = malloc((size_t)job->chunks * sizeof *job->st);
+    job->bad = malloc((size_t)job->chunks * sizeof *job->bad);
+    if (!job->st || !job->bad) {
+        st = ap_error_set(err, AP_ENOMEM, -1, "out of memory for the weights");
+        goto free_status;
+    }
+    ap_exec_for(ex, job->chunks, terms_chunk, job);
+    for (int c = 0; c < job->chunks && st == AP_OK; c++) {
+        int v = job->bad[c];
+        st = job->st[c];
+        if (st == AP_EPOLAR)
+            ap_error_set(err, st, v,
+                         "vertex %d: its one-ring has a polar angle of 180 degrees or more "
+                         "(a spike or fold), so it cannot be flattened star-shaped",
+                         v);
+        else if (st == AP_ENOMEM)
+            ap_error_set(err, st, -1, "out of memory for ring scratch (valence %d)", job->cap);
+        else if (st != AP_OK)
+            ap_error_set(err, st, v, "vertex %d: weights could not be computed", v);
+    }
+free_status:
+    free(job->st);
+    free(job->bad);
+    return st;
+}
+
+enum ap_status ap_mesh_terms(const struct ap_mesh *m, const struct ap_topology *t,
+                             const double *directions, enum ap_scheme s, bool field_only,
+                             const struct ap_exec *ex, struct ap_mesh_terms *out,
+                             struct ap_error *err)
+{
+    struct terms_job job = {m,   t, directions, s,    field_only && ap_scheme_uses_stretch(s),
+                            out, 0, 0,          NULL, NULL};
+    return run_terms(&job, ex, err);
+}
+
+struct combine_job {
+    const struct ap_topology *t;
+    enum ap_scheme s;
+    double beta, kappa;
+    const struct ap_mesh_terms *terms;
+    double *alpha, *beta_eff;
+    int chunks;
+    int *negative; /* per chunk */
+};
+
+static void combine_chunk(void *arg, int c)
+{
+    struct combine_job *job = arg;
+    const struct ap_topology *t = job->t;
+    const struct ap_mesh_terms *T = job->terms;
+    int v0 = (int)((long long)t->nv * c / job->chunks);
+    int v1 = (int)((long long)t->nv * (c + 1) / job->chunks);
+    int nneg = 0;
+
+    for (int v = v0; v < v1; v++) {
+        int j0 = t->ring_start[v], n = t->ring_start[v + 1] - j0;
+        if (t->is_boundary[v]) {
+            job->beta_eff[v] = NAN;
+            continue;
+        }
+        job->beta_eff[v] = ring_combine(job->s, n, T->A + j0, T->B ? T->B + j0 : NULL,
+                                        T->beta_max[v], job->beta, job->kappa, job->alpha + j0);
+        for (int k = 0; k < n; k++) {
+            if (!(job->alpha[j0 + k] > 0.0)) {
+                nneg++;
+                break;
+            }
+        }
+    }
+    job->negative[c] = nneg;
+}
+
+enum ap_status ap_mesh_combine(const struct ap_topology *t, enum ap_scheme s, double beta,
+                               double kappa, const struct ap_mesh_terms *terms,
+                               const struct ap_exec *ex, double *alpha, double *beta_eff,
+                               int *negative, struct ap_error *err)
+{
+    struct combine_job job = {t, s, beta, kappa, terms, alpha, beta_eff, 0, NULL};
+    job.chunks = chunk_count(ex, t->nv);
+    job.negative = malloc((size_t)job.chunks * sizeof *job.negative);
+    if (!job.negative)
+        return ap_error_set(err, AP_ENOMEM, -1, "out of memory for the weights");
+    ap_exec_for(ex, job.chunks, combine_chunk, &job);
+    *negative = 0;
+    for (int c = 0; c < job.chunks; c++)
+        *negative += job.negative[c];
+    free(job.negative);
     return AP_OK;
 }
 
@@ -223,63 +430,21 @@ enum ap_status ap_mesh_weights(const struct ap_mesh *m, const struct ap_topology
                                double kappa, double *alpha, double *beta_max, double *beta_eff,
                                int *negative, struct ap_error *err)
 {
-    int cap = 3, nneg = 0;
-    double *x = NULL, *h = NULL;
-    struct ap_ring_work work = {0, NULL};
-    enum ap_status st = AP_OK;
+    size_t nh = (size_t)t->ring_start[t->nv] + 1;
+    struct ap_mesh_terms terms = {alpha, NULL, beta_max};
+    enum ap_status st;
 
-    for (int v = 0; v < m->nv; v++)
-        if (t->ring_start[v + 1] - t->ring_start[v] > cap)
-            cap = t->ring_start[v + 1] - t->ring_start[v];
-    x = malloc(3 * (size_t)cap * sizeof *x);
-    h = malloc(3 * (size_t)cap * sizeof *h);
-    work.cap = cap;
-    work.buf = malloc(AP_RING_WORK_DOUBLES(cap) * sizeof *work.buf);
-    if (!x || !h || !work.buf) {
-        st = ap_error_set(err, AP_ENOMEM, -1, "out of memory for ring scratch (valence %d)", cap);
-        goto free_scratch;
+    if ((int)s < 0 || s >= AP_SCHEME_COUNT)
+        return ap_error_set(err, AP_EINVAL, -1, "scheme: unknown scheme %d", (int)s);
+    /* alpha doubles as A: ring_combine reads A[k] before writing alpha[k]. */
+    if (ap_scheme_uses_stretch(s)) {
+        terms.B = malloc(nh * sizeof *terms.B);
+        if (!terms.B)
+            return ap_error_set(err, AP_ENOMEM, -1, "out of memory for the stretch terms");
     }
-
-    for (int v = 0; v < m->nv; v++) {
-        int j0 = t->ring_start[v], n = t->ring_start[v + 1] - j0;
-        struct ap_ring ring = {n, m->xyz + 3 * (size_t)v, x, directions ? h : NULL};
-        struct ap_ring_weights rw = {alpha + j0, 0.0, 0.0};
-
-        if (t->is_boundary[v]) {
-            beta_max[v] = NAN;
-            beta_eff[v] = NAN;
-            continue;
-        }
-        for (int k = 0; k < n; k++) {
-            memcpy(x + 3 * k, m->xyz + 3 * (size_t)t->ring_vert[j0 + k], 3 * sizeof *x);
-            if (directions)
-                memcpy(h + 3 * k, directions + 3 * (size_t)t->ring_face[j0 + k], 3 * sizeof *h);
-        }
-        st = ap_ring_weights(&ring, s, beta, kappa, &work, &rw);
-        if (st == AP_EPOLAR) {
-            ap_error_set(err, st, v,
-                         "vertex %d: its one-ring has a polar angle of 180 degrees or more "
-                         "(a spike or fold), so it cannot be flattened star-shaped",
-                         v);
-            goto free_scratch;
-        } else if (st != AP_OK) {
-            ap_error_set(err, st, v, "vertex %d: weights could not be computed", v);
-            goto free_scratch;
-        }
-        beta_max[v] = rw.beta_max;
-        beta_eff[v] = rw.beta_eff;
-        for (int k = 0; k < n; k++) {
-            if (!(rw.alpha[k] > 0.0)) {
-                nneg++;
-                break;
-            }
-        }
-    }
-    *negative = nneg;
-
-free_scratch:
-    free(work.buf);
-    free(h);
-    free(x);
+    st = ap_mesh_terms(m, t, directions, s, false, NULL, &terms, err);
+    if (st == AP_OK)
+        st = ap_mesh_combine(t, s, beta, kappa, &terms, NULL, alpha, beta_eff, negative, err);
+    free(terms.B);
     return st;
 }

@@ -356,7 +356,7 @@ static void test_solver_name(void)
 {
     const char *small = ap_solver_name(100), *large = ap_solver_name(100000);
     CHECK(small && strncmp(small, "KLU ", 4) == 0, "name %s", small ? small : "(null)");
-    CHECK(large && strncmp(large, "UMFPACK ", 8) == 0, "name %s", large ? large : "(null)");
+    CHECK(large && strstr(large, "AMG") != NULL, "name %s", large ? large : "(null)");
 }
 
 int main(int argc, char **argv)
@@ -370,7 +370,7 @@ int main(int argc, char **argv)
         {"a singular system is AP_ESOLVE with detail, uv untouched", test_singular_is_esolve},
         {"a non-finite weight is AP_ESOLVE naming the vertex", test_nonfinite_weight_is_esolve},
         {"no interior vertex: nothing to solve", test_no_interior},
-        {"small systems name KLU, large ones UMFPACK", test_solver_name},
+        {"small systems name KLU, large ones the AMG path", test_solver_name},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }

@@ -1,0 +1,707 @@
+/*
+ * amg.c -- classical algebraic multigrid for the interior system A = I - W.
+ *
+ * [RS87] J. W. Ruge, K. Stüben, "Algebraic multigrid", SIAM Frontiers in
+ *        Applied Mathematics 3 (1987): strength of connection, the first
+ *        coarsening pass (§4.2, "A1"), Galerkin coarse operators.
+ * [S01]  K. Stüben, "A review of algebraic multigrid", J. Comput. Appl. Math.
+ *        128 (2001) §4: direct interpolation with separate positive and
+ *        negative parts (eq. 4.7-4.8), interpolation truncation (§4.2.2).
+ * A is an M-matrix here (convex weights: a_ii = 1, a_ij = -α_ij <= 0, row
+ * sums >= 0), the case classical AMG was designed for. It is nonsymmetric;
+ * the coarse operator is R A P with R = P^T, as in [S01] for nonsymmetric A.
+ *
+ * S_i       strong dependencies of i: j != i with -a_ij >= θ max_k(-a_ik)
+ * S_i^T     the points that depend strongly on i; λ_i = |S_i^T| (measure)
+ * C, F      coarse and fine points; P_i = C ∩ S_i, the interpolatory set
+ * P, R      prolongation (fine x coarse) and restriction P^T
+ * θ         STRONG_THRESHOLD
+ *
+ * Parameters (STRONG_THRESHOLD, MAX_INTERP, COARSEST) are the common
+ * defaults for 2D problems; docs/PERF.md has the measurements.
+ */
+#include "core/amg.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define STRONG_THRESHOLD 0.25
+#define MAX_INTERP       4   /* interpolation entries kept per fine row */
+#define COARSEST         400 /* dense LU at or below this many unknowns */
+#define MAX_LEVELS       30
+#define STALLED          0.9 /* coarse/fine ratio above which coarsening stops */
+#define COARSE_SWEEPS    20  /* Gauss-Seidel sweeps on a large stalled coarsest level */
+
+enum { UNDECIDED = 0, COARSE = 1, FINE = 2 };
+
+struct level {
+    struct ap_csr A; /* level 0 borrows the caller's arrays */
+    struct ap_csr P; /* to level + 1 (unused on the coarsest) */
+    struct ap_csr R;
+    double *inv_diag;
+};
+
+struct ap_amg {
+    int nlevels;
+    struct level lev[MAX_LEVELS];
+    double *lu; /* coarsest level, dense LU with partial pivoting, or NULL */
+    int *piv;
+};
+
+struct ap_amg_work {
+    int nlevels;
+    double *b[MAX_LEVELS], *x[MAX_LEVELS], *r[MAX_LEVELS];
+};
+
+/* ---------------------------------------------------------------- coarsening */
+
+/* strong[k] for every entry of A: does row i depend strongly on column j? */
+static void strength(const struct ap_csr *A, unsigned char *strong)
+{
+    for (int i = 0; i < A->rows; i++) {
+        double big = 0.0;
+        for (int k = A->p[i]; k < A->p[i + 1]; k++)
+            if (A->j[k] != i)
+                big = fmax(big, -A->x[k]);
+        for (int k = A->p[i]; k < A->p[i + 1]; k++)
+            strong[k] = A->j[k] != i && big > 0.0 && -A->x[k] >= STRONG_THRESHOLD * big;
+    }
+}
+
+/* S^T as CSR: tp[i] .. tp[i+1]-1 in tj list the rows that depend on i. */
+static int strength_transpose(const struct ap_csr *A, const unsigned char *strong, int *tp,
+                              int **tj_out)
+{
+    int n = A->rows;
+    memset(tp, 0, ((size_t)n + 1) * sizeof *tp);
+    for (int k = 0; k < A->p[n]; k++)
+        if (strong[k])
+            tp[A->j[k] + 1]++;
+    for (int i = 0; i < n; i++)
+        tp[i + 1] += tp[i];
+    int *tj = malloc(((size_t)tp[n] + 1) * sizeof *tj);
+    int *fill = malloc(((size_t)n + 1) * sizeof *fill);
+    if (!tj || !fill) {
+        free(tj);
+        free(fill);
+        return -1;
+    }
+    memcpy(fill, tp, (size_t)n * sizeof *fill);
+    for (int i = 0; i < n; i++)
+        for (int k = A->p[i]; k < A->p[i + 1]; k++)
+            if (strong[k])
+                tj[fill[A->j[k]]++] = i;
+    free(fill);
+    *tj_out = tj;
+    return 0;
+}
+
+/* Buckets of undecided points by measure: doubly linked lists. */
+struct buckets {
+    int *head, *next, *prev, *lam;
+    int top;
+};
+
+static void bucket_insert(struct buckets *b, int i)
+{
+    int m = b->lam[i];
+    b->prev[i] = -1;
+    b->next[i] = b->head[m];
+    if (b->head[m] >= 0)
+        b->prev[b->head[m]] = i;
+    b->head[m] = i;
+    if (m > b->top)
+        b->top = m;
+}
+
+static void bucket_remove(struct buckets *b, int i)
+{
+    if (b->prev[i] >= 0)
+        b->next[b->prev[i]] = b->next[i];
+    else
+        b->head[b->lam[i]] = b->next[i];
+    if (b->next[i] >= 0)
+        b->prev[b->next[i]] = b->prev[i];
+}
+
+/* [RS87] first pass: take the undecided point of largest λ as C, make the
+ * points that depend on it F, and raise the measure of the points those F
+ * points depend on (they become better C candidates). What remains at λ = 0
+ * depends on no C point: it becomes C. Returns the number of C points. */
+static int coarsen(const struct ap_csr *A, const unsigned char *strong, const int *tp,
+                   const int *tj, struct buckets *b, unsigned char *cf)
+{
+    int n = A->rows, nc = 0;
+    b->top = 0;
+    for (int i = 0; i < n; i++) {
+        bool depends = false;
+        for (int k = A->p[i]; k < A->p[i + 1]; k++)
+            depends = depends || strong[k];
+        b->lam[i] = tp[i + 1] - tp[i];
+        cf[i] = UNDECIDED;
+        if (b->lam[i] == 0 && !depends)
+            cf[i] = FINE; /* isolated: nothing to interpolate from, nothing needs it */
+        else
+            bucket_insert(b, i);
+    }
+    for (;;) {
+        while (b->top > 0 && b->head[b->top] < 0)
+            b->top--;
+        if (b->top == 0)
+            break;
+        int c = b->head[b->top];
+        bucket_remove(b, c);
+        cf[c] = COARSE;
+        nc++;
+        for (int q = tp[c]; q < tp[c + 1]; q++) {
+            int f = tj[q];
+            if (cf[f] != UNDECIDED)
+                continue;
+            bucket_remove(b, f);
+            cf[f] = FINE;
+            for (int k = A->p[f]; k < A->p[f + 1]; k++) {
+                int g = A->j[k];
+                if (strong[k] && cf[g] == UNDECIDED) {
+                    bucket_remove(b, g);
+                    b->lam[g]++;
+                    bucket_insert(b, g);
+                }
+            }
+        }
+    }
+    for (int i = 0; i < n; i++)
+        if (cf[i] == UNDECIDED) {
+            cf[i] = COARSE;
+            nc++;
+        }
+    return nc;
+}
+
+/* ---------------------------------------------------------------- interpolation */
+
+/* Keeps the MAX_INTERP largest |w| of one row (cols c, weights w, count m)
+ * and rescales them to the row's old sum [S01 §4.2.2]; returns the count. */
+static int truncate_row(int *c, double *w, int m)
+{
+    if (m <= MAX_INTERP)
+        return m;
+    double before = 0.0, after = 0.0;
+    for (int a = 0; a < m; a++)
+        before += w[a];
+    for (int a = 0; a < MAX_INTERP; a++) { /* partial selection sort by |w| */
+        int best = a;
+        for (int q = a + 1; q < m; q++)
+            if (fabs(w[q]) > fabs(w[best]))
+                best = q;
+        int tc = c[a];
+        double tw = w[a];
+        c[a] = c[best];
+        w[a] = w[best];
+        c[best] = tc;
+        w[best] = tw;
+    }
+    for (int a = 0; a < MAX_INTERP; a++)
+        after += w[a];
+    if (after != 0.0)
+        for (int a = 0; a < MAX_INTERP; a++)
+            w[a] *= before / after;
+    return MAX_INTERP;
+}
+
+/* Direct interpolation of F row i into c[], w[] [S01 eq. 4.7-4.8]:
+ * w_ik = -α a_ik / a_ii (a_ik < 0), -β a_ik / a_ii (a_ik > 0), k ∈ P_i, with
+ * α, β the ratios of all negative (positive) off-diagonal entries to those in
+ * P_i; positive entries with none in P_i are lumped into the diagonal. */
+static int interpolate_row(const struct ap_csr *A, const unsigned char *strong,
+                           const unsigned char *cf, const int *cidx, int i, int *c, double *w)
+{
+    double diag = 0.0, neg = 0.0, pos = 0.0, neg_p = 0.0, pos_p = 0.0;
+    int m = 0;
+    for (int k = A->p[i]; k < A->p[i + 1]; k++) {
+        int j = A->j[k];
+        double a = A->x[k];
+        if (j == i) {
+            diag += a;
+            continue;
+        }
+        if (a < 0.0)
+            neg += a;
+        else
+            pos += a;
+        if (strong[k] && cf[j] == COARSE) {
+            if (a < 0.0)
+                neg_p += a;
+            else
+                pos_p += a;
+        }
+    }
+    if (pos_p == 0.0)
+        diag += pos;
+    for (int k = A->p[i]; k < A->p[i + 1]; k++) {
+        int j = A->j[k];
+        double a = A->x[k];
+        if (j == i || !strong[k] || cf[j] != COARSE)
+            continue;
+        double ratio = a < 0.0 ? neg / neg_p : pos / pos_p;
+        c[m] = cidx[j];
+        w[m] = -ratio * a / diag;
+        m++;
+    }
+    return truncate_row(c, w, m);
+}
+
+static int build_prolongation(const struct ap_csr *A, const unsigned char *strong,
+                              const unsigned char *cf, int nc, struct ap_csr *P)
+{
+    int n = A->rows, maxrow = 0;
+    int *cidx = malloc((size_t)n * sizeof *cidx);
+    int *c = NULL;
+    double *w = NULL;
+    int st = -1;
+
+    for (int i = 0; i < n; i++)
+        if (A->p[i + 1] - A->p[i] > maxrow)
+            maxrow = A->p[i + 1] - A->p[i];
+    P->rows = n;
+    P->cols = nc;
+    P->p = malloc(((size_t)n + 1) * sizeof *P->p);
+    P->j = malloc(((size_t)n * MAX_INTERP + 1) * sizeof *P->j);
+    P->x = malloc(((size_t)n * MAX_INTERP + 1) * sizeof *P->x);
+    c = malloc(((size_t)maxrow + 1) * sizeof *c);
+    w = malloc(((size_t)maxrow + 1) * sizeof *w);
+    if (!cidx || !P->p || !P->j || !P->x || !c || !w)
+        goto free_scratch;
+    for (int i = 0, k = 0; i < n; i++)
+        cidx[i] = cf[i] == COARSE ? k++ : -1;
+    int nz = 0;
+    for (int i = 0; i < n; i++) {
+        P->p[i] = nz;
+        if (cf[i] == COARSE) {
+            P->j[nz] = cidx[i];
+            P->x[nz++] = 1.0;
+            continue;
+        }
+        int m = interpolate_row(A, strong, cf, cidx, i, c, w);
+        memcpy(P->j + nz, c, (size_t)m * sizeof *c);
+        memcpy(P->x + nz, w, (size_t)m * sizeof *w);
+        nz += m;
+    }
+    P->p[n] = nz;
+    st = 0;
+free_scratch:
+    free(cidx);
+    free(c);
+    free(w);
+    return st;
+}
+
+/* ---------------------------------------------------------------- Galerkin */
+
+static int transpose(const struct ap_csr *P, struct ap_csr *R)
+{
+    int n = P->rows, nc = P->cols, nz = P->p[n];
+    R->rows = nc;
+    R->cols = n;
+    R->p = calloc((size_t)nc + 2, sizeof *R->p);
+    R->j = malloc(((size_t)nz + 1) * sizeof *R->j);
+    R->x = malloc(((size_t)nz + 1) * sizeof *R->x);
+    if (!R->p || !R->j || !R->x)
+        return -1;
+    for (int k = 0; k < nz; k++)
+        R->p[P->j[k] + 2]++;
+    for (int I = 0; I < nc; I++)
+        R->p[I + 2] += R->p[I + 1];
+    for (int i = 0; i < n; i++)
+        for (int k = P->p[i]; k < P->p[i + 1]; k++) {
+            int q = R->p[P->j[k] + 1]++;
+            R->j[q] = i;
+            R->x[q] = P->x[k];
+        }
+    return 0; /* R->p[0..nc] now holds the row starts */
+}
+
+static void sort_row(int *j, double *x, int len)
+{
+    for (int a = 1; a < len; a++) {
+        int kj = j[a];
+        double kx = x[a];
+        int b = a - 1;
+        while (b >= 0 && j[b] > kj) {
+            j[b + 1] = j[b];
+            x[b + 1] = x[b];
+            b--;
+        }
+        j[b + 1] = kj;
+        x[b + 1] = kx;
+    }
+}
+
+/* Ac = R A P, row by row with a marker per coarse column; numeric says
+ * whether to fill values (second pass) or only count (first pass). */
+static int rap_pass(const struct ap_csr *R, const struct ap_csr *A, const struct ap_csr *P,
+                    int *mark, struct ap_csr *Ac, bool numeric)
+{
+    int nz = 0;
+    for (int I = 0; I < R->rows; I++) {
+        int start = nz;
+        if (numeric)
+            Ac->p[I] = nz;
+        for (int q = R->p[I]; q < R->p[I + 1]; q++) {
+            int i = R->j[q];
+            for (int k = A->p[i]; k < A->p[i + 1]; k++) {
+                int j = A->j[k];
+                double ra = R->x[q] * A->x[k];
+                for (int s = P->p[j]; s < P->p[j + 1]; s++) {
+                    int J = P->j[s];
+                    if (mark[J] < start) {
+                        mark[J] = nz;
+                        if (numeric) {
+                            Ac->j[nz] = J;
+                            Ac->x[nz] = 0.0;
+                        }
+                        nz++;
+                    }
+                    if (numeric)
+                        Ac->x[mark[J]] += ra * P->x[s];
+                }
+            }
+        }
+        if (numeric)
+            sort_row(Ac->j + start, Ac->x + start, nz - start);
+    }
+    return nz;
+}
+
+static int galerkin(const struct ap_csr *R, const struct ap_csr *A, const struct ap_csr *P,
+                    struct ap_csr *Ac)
+{
+    int nc = R->rows;
+    int *mark = malloc(((size_t)nc + 1) * sizeof *mark);
+    if (!mark)
+        return -1;
+    for (int J = 0; J < nc; J++)
+        mark[J] = -1;
+    int nz = rap_pass(R, A, P, mark, Ac, false);
+    Ac->rows = Ac->cols = nc;
+    Ac->p = malloc(((size_t)nc + 1) * sizeof *Ac->p);
+    Ac->j = malloc(((size_t)nz + 1) * sizeof *Ac->j);
+    Ac->x = malloc(((size_t)nz + 1) * sizeof *Ac->x);
+    if (!Ac->p || !Ac->j || !Ac->x) {
+        free(mark);
+        return -1;
+    }
+    for (int J = 0; J < nc; J++)
+        mark[J] = -1;
+    rap_pass(R, A, P, mark, Ac, true);
+    Ac->p[nc] = nz;
+    free(mark);
+    return 0;
+}
+
+/* ---------------------------------------------------------------- setup */
+
+static enum ap_status inverse_diagonal(struct level *L, int l, struct ap_error *err)
+{
+    const struct ap_csr *A = &L->A;
+    L->inv_diag = malloc(((size_t)A->rows + 1) * sizeof *L->inv_diag);
+    if (!L->inv_diag)
+        return ap_error_set(err, AP_ENOMEM, -1, "out of memory for the multigrid hierarchy");
+    for (int i = 0; i < A->rows; i++) {
+        double d = 0.0;
+        for (int k = A->p[i]; k < A->p[i + 1]; k++)
+            if (A->j[k] == i)
+                d = A->x[k];
+        if (!(d > 0.0))
+            return ap_error_set(err, AP_ESOLVE, -1,
+                                "multigrid level %d, row %d: diagonal %g is not positive", l, i, d);
+        L->inv_diag[i] = 1.0 / d;
+    }
+    return AP_OK;
+}
+
+/* The next level below level l: strength, coarsening, P, R, R A P. Returns
+ * 1 when coarsening stalls (level l stays the coarsest), 0 on success, -1
+ * when out of memory. */
+static int coarsen_level(struct ap_amg *h, int l)
+{
+    struct level *L = &h->lev[l], *C = &h->lev[l + 1];
+    const struct ap_csr *A = &L->A;
+    int n = A->rows, rc = -1;
+    unsigned char *strong = malloc((size_t)A->p[n] + 1), *cf = malloc((size_t)n + 1);
+    int *tp = malloc(((size_t)n + 1) * sizeof *tp), *tj = NULL;
+    struct buckets b = {NULL, NULL, NULL, NULL, 0};
+
+    if (!strong || !cf || !tp)
+        goto free_scratch;
+    strength(A, strong);
+    if (strength_transpose(A, strong, tp, &tj) != 0)
+        goto free_scratch;
+    int cap = 0;
+    for (int i = 0; i < n; i++)
+        cap = tp[i + 1] - tp[i] > cap ? tp[i + 1] - tp[i] : cap;
+    cap = 2 * cap + 2;
+    b.head = malloc((size_t)cap * sizeof *b.head);
+    b.next = malloc((size_t)n * sizeof *b.next);
+    b.prev = malloc((size_t)n * sizeof *b.prev);
+    b.lam = malloc((size_t)n * sizeof *b.lam);
+    if (!b.head || !b.next || !b.prev || !b.lam)
+        goto free_scratch;
+    for (int m = 0; m < cap; m++)
+        b.head[m] = -1;
+    int nc = coarsen(A, strong, tp, tj, &b, cf);
+    if (nc == 0 || nc > STALLED * n) {
+        rc = 1;
+        goto free_scratch;
+    }
+    if (build_prolongation(A, strong, cf, nc, &L->P) != 0 || transpose(&L->P, &L->R) != 0 ||
+        galerkin(&L->R, A, &L->P, &C->A) != 0)
+        goto free_scratch;
+    rc = 0;
+free_scratch:
+    free(strong);
+    free(cf);
+    free(tp);
+    free(tj);
+    free(b.head);
+    free(b.next);
+    free(b.prev);
+    free(b.lam);
+    return rc;
+}
+
+/* Dense LU with partial pivoting of the coarsest matrix. */
+static enum ap_status factor_coarsest(struct ap_amg *h, struct ap_error *err)
+{
+    const struct ap_csr *A = &h->lev[h->nlevels - 1].A;
+    int n = A->rows;
+    h->lu = calloc((size_t)n * n + 1, sizeof *h->lu);
+    h->piv = malloc(((size_t)n + 1) * sizeof *h->piv);
+    if (!h->lu || !h->piv)
+        return ap_error_set(err, AP_ENOMEM, -1, "out of memory for the coarsest level");
+    double *M = h->lu;
+    for (int i = 0; i < n; i++)
+        for (int k = A->p[i]; k < A->p[i + 1]; k++)
+            M[(size_t)i * n + A->j[k]] = A->x[k];
+    for (int c = 0; c < n; c++) {
+        int best = c;
+        for (int r = c + 1; r < n; r++)
+            if (fabs(M[(size_t)r * n + c]) > fabs(M[(size_t)best * n + c]))
+                best = r;
+        h->piv[c] = best;
+        if (!(fabs(M[(size_t)best * n + c]) > 0.0))
+            return ap_error_set(err, AP_ESOLVE, -1, "coarsest multigrid level is singular");
+        if (best != c)
+            for (int k = 0; k < n; k++) {
+                double t = M[(size_t)c * n + k];
+                M[(size_t)c * n + k] = M[(size_t)best * n + k];
+                M[(size_t)best * n + k] = t;
+            }
+        for (int r = c + 1; r < n; r++) {
+            double f = M[(size_t)r * n + c] / M[(size_t)c * n + c];
+            M[(size_t)r * n + c] = f;
+            if (f != 0.0)
+                for (int k = c + 1; k < n; k++)
+                    M[(size_t)r * n + k] -= f * M[(size_t)c * n + k];
+        }
+    }
+    return AP_OK;
+}
+
+enum ap_status ap_amg_setup(const struct ap_csr *A, struct ap_amg **out, struct ap_error *err)
+{
+    struct ap_amg *h = calloc(1, sizeof *h);
+    enum ap_status st;
+
+    *out = NULL;
+    if (!h)
+        return ap_error_set(err, AP_ENOMEM, -1, "out of memory for the multigrid hierarchy");
+    h->lev[0].A = *A;
+    h->nlevels = 1;
+    for (;;) {
+        int l = h->nlevels - 1;
+        st = inverse_diagonal(&h->lev[l], l, err);
+        if (st != AP_OK)
+            goto fail;
+        if (h->lev[l].A.rows <= COARSEST || l + 1 == MAX_LEVELS)
+            break;
+        int rc = coarsen_level(h, l);
+        if (rc < 0) {
+            st = ap_error_set(err, AP_ENOMEM, -1, "out of memory for the multigrid hierarchy");
+            goto fail;
+        }
+        if (rc > 0)
+            break;
+        h->nlevels++;
+    }
+    if (h->lev[h->nlevels - 1].A.rows <= COARSEST) {
+        st = factor_coarsest(h, err);
+        if (st != AP_OK)
+            goto fail;
+    }
+    *out = h;
+    return AP_OK;
+fail:
+    ap_amg_free(h);
+    return st;
+}
+
+void ap_amg_free(struct ap_amg *h)
+{
+    if (!h)
+        return;
+    for (int l = 0; l < MAX_LEVELS; l++) {
+        if (l > 0)
+            ap_csr_free(&h->lev[l].A);
+        ap_csr_free(&h->lev[l].P);
+        ap_csr_free(&h->lev[l].R);
+        free(h->lev[l].inv_diag);
+    }
+    free(h->lu);
+    free(h->piv);
+    free(h);
+}
+
+int ap_amg_levels(const struct ap_amg *h)
+{
+    return h->nlevels;
+}
+
+void ap_amg_level_size(const struct ap_amg *h, int l, int *rows, long *entries)
+{
+    *rows = h->lev[l].A.rows;
+    *entries = h->lev[l].A.p[h->lev[l].A.rows];
+}
+
+double ap_amg_operator_complexity(const struct ap_amg *h)
+{
+    double nz = 0.0;
+    for (int l = 0; l < h->nlevels; l++)
+        nz += h->lev[l].A.p[h->lev[l].A.rows];
+    return nz / h->lev[0].A.p[h->lev[0].A.rows];
+}
+
+/* ---------------------------------------------------------------- cycle */
+
+struct ap_amg_work *ap_amg_work_new(const struct ap_amg *h)
+{
+    struct ap_amg_work *w = calloc(1, sizeof *w);
+    if (!w)
+        return NULL;
+    w->nlevels = h->nlevels;
+    for (int l = 0; l < h->nlevels; l++) {
+        size_t n = (size_t)h->lev[l].A.rows + 1;
+        w->r[l] = malloc(n * sizeof(double));
+        if (l > 0) {
+            w->b[l] = malloc(n * sizeof(double));
+            w->x[l] = malloc(n * sizeof(double));
+        }
+        if (!w->r[l] || (l > 0 && (!w->b[l] || !w->x[l]))) {
+            ap_amg_work_free(w);
+            return NULL;
+        }
+    }
+    return w;
+}
+
+void ap_amg_work_free(struct ap_amg_work *w)
+{
+    if (!w)
+        return;
+    for (int l = 0; l < w->nlevels; l++) {
+        free(w->b[l]);
+        free(w->x[l]);
+        free(w->r[l]);
+    }
+    free(w);
+}
+
+/* b_i - (A x)_i with four partial sums: Gauss-Seidel is bound by the
+ * latency of one long chain of dependent additions otherwise. */
+static inline double row_residual(const struct ap_csr *A, int i, const double *b, const double *x)
+{
+    int k = A->p[i], end = A->p[i + 1];
+    double s0 = b[i], s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    for (; k + 3 < end; k += 4) {
+        s0 -= A->x[k] * x[A->j[k]];
+        s1 -= A->x[k + 1] * x[A->j[k + 1]];
+        s2 -= A->x[k + 2] * x[A->j[k + 2]];
+        s3 -= A->x[k + 3] * x[A->j[k + 3]];
+    }
+    for (; k < end; k++)
+        s0 -= A->x[k] * x[A->j[k]];
+    return (s0 + s1) + (s2 + s3);
+}
+
+/* One Gauss-Seidel sweep, forward or backward: x_i += (b_i - (A x)_i) / a_ii. */
+static void gauss_seidel(const struct level *L, const double *b, double *x, bool forward)
+{
+    const struct ap_csr *A = &L->A;
+    int n = A->rows;
+    if (forward)
+        for (int i = 0; i < n; i++)
+            x[i] += row_residual(A, i, b, x) * L->inv_diag[i];
+    else
+        for (int i = n - 1; i >= 0; i--)
+            x[i] += row_residual(A, i, b, x) * L->inv_diag[i];
+}
+
+static void solve_coarsest(const struct ap_amg *h, const double *b, double *x)
+{
+    const struct level *L = &h->lev[h->nlevels - 1];
+    int n = L->A.rows;
+    if (!h->lu) { /* stalled coarsening: smooth hard instead of solving */
+        memset(x, 0, (size_t)n * sizeof *x);
+        for (int s = 0; s < COARSE_SWEEPS; s++) {
+            gauss_seidel(L, b, x, true);
+            gauss_seidel(L, b, x, false);
+        }
+        return;
+    }
+    memcpy(x, b, (size_t)n * sizeof *x);
+    for (int c = 0; c < n; c++) {
+        int p = h->piv[c];
+        double t = x[c];
+        x[c] = x[p];
+        x[p] = t;
+        for (int r = c + 1; r < n; r++)
+            x[r] -= h->lu[(size_t)r * n + c] * x[c];
+    }
+    for (int r = n - 1; r >= 0; r--) {
+        double s = x[r];
+        for (int k = r + 1; k < n; k++)
+            s -= h->lu[(size_t)r * n + k] * x[k];
+        x[r] = s / h->lu[(size_t)r * n + r];
+    }
+}
+
+void ap_amg_vcycle(const struct ap_amg *h, struct ap_amg_work *w, const double *in, double *out)
+{
+    int last = h->nlevels - 1;
+    const double *b[MAX_LEVELS];
+    double *x[MAX_LEVELS];
+
+    for (int l = 0; l <= last; l++) {
+        b[l] = l == 0 ? in : w->b[l];
+        x[l] = l == 0 ? out : w->x[l];
+    }
+    for (int l = 0; l < last; l++) {
+        const struct level *L = &h->lev[l];
+        memset(x[l], 0, (size_t)L->A.rows * sizeof *x[l]);
+        gauss_seidel(L, b[l], x[l], true);
+        ap_csr_residual(&L->A, x[l], b[l], w->r[l]);
+        ap_csr_multiply(&L->R, w->r[l], w->b[l + 1]);
+    }
+    solve_coarsest(h, b[last], x[last]);
+    for (int l = last - 1; l >= 0; l--) {
+        const struct level *L = &h->lev[l];
+        const struct ap_csr *P = &L->P;
+        for (int i = 0; i < P->rows; i++) {
+            double s = 0.0;
+            for (int k = P->p[i]; k < P->p[i + 1]; k++)
+                s += P->x[k] * x[l + 1][P->j[k]];
+            x[l][i] += s;
+        }
+        gauss_seidel(L, b[l], x[l], false);
+    }
+}

@@ -1,0 +1,348 @@
+/*
+ * plan.c -- the staged pipeline of plan.h: validate, place the boundary on
+ * the square and compute the β-independent ring terms once; per β combine
+ * the weights, solve, then measure validity and distortion and remesh.
+ *
+ * [G]   I. Guskov, "An anisotropic mesh parameterization scheme".
+ * [F97] M. S. Floater, CAGD 14 (1997).
+ * [N]   shared/PAPER-NOTES.md.
+ *
+ * stage          file             [G]/[N]                      when
+ * validate       topology.c       [N] "Orientation", "Boundary loop"  create
+ * boundary       boundary.c       [N] "Corners", [F97] §5             create
+ * ring terms     weights.c        [G §2.2-3.2], [N]                   create, set_field
+ * weights α      weights.c        α = (A + β_eff B) / Σ               run
+ * solve          solve.c          [G §2]: u_i = Σ_j α_ij u_j          run
+ * validity       validity.c       [N] "Validity", "Ears"              run
+ * distortion     distortion.c     Sander et al. 2001                  run
+ * β statistics   stats.c          [N] "The scale of β"                run
+ * grid           remesh.c         [N] "Remeshed grid"                 run
+ *
+ * Memory per interior half-edge: A, α, the solver's slot and matrix entry,
+ * and B only for the schemes with a stretch term.
+ */
+#include "core/plan.h"
+
+#include <limits.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "core/boundary.h"
+#include "core/distortion.h"
+#include "core/remesh.h"
+#include "core/solve.h"
+#include "core/stats.h"
+#include "core/topology.h"
+#include "core/validity.h"
+#include "core/weights.h"
+
+struct ap_plan {
+    const struct ap_mesh *m;
+    struct ap_options o; /* o.directions: the current field */
+    struct ap_topology topo;
+    unsigned char *side; /* nv: square sides of boundary vertices */
+    double *uv_boundary; /* 2nv: boundary UVs, interior 0 */
+    int corners[4];
+    struct ap_mesh_terms terms;
+    double *alpha; /* ring_start[nv] */
+    struct ap_solver *solver;
+    double validate_ms, terms_ms;
+};
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+static void clear_error(struct ap_error *err)
+{
+    if (err) {
+        err->status = AP_OK;
+        err->element = -1;
+        err->detail[0] = '\0';
+    }
+}
+
+static enum ap_status check_beta(double beta, struct ap_error *err)
+{
+    if (!isfinite(beta) || beta < 0.0)
+        return ap_error_set(err, AP_EINVAL, -1, "beta: must be a finite number >= 0, got %g", beta);
+    return AP_OK;
+}
+
+static enum ap_status check_directions(const struct ap_mesh *m, const double *directions,
+                                       struct ap_error *err)
+{
+    if (!directions)
+        return AP_OK;
+    for (int f = 0; f < m->nf; f++) {
+        const double *h = directions + 3 * (size_t)f;
+        if (!isfinite(h[0]) || !isfinite(h[1]) || !isfinite(h[2]))
+            return ap_error_set(err, AP_EDIRECTIONS, f,
+                                "directions[%d] (face %d) is not a finite vector", f, f);
+    }
+    return AP_OK;
+}
+
+/* Parameters, checked before any work: each error names the parameter. */
+static enum ap_status check_options(const struct ap_mesh *m, const struct ap_options *o,
+                                    struct ap_error *err)
+{
+    if ((int)o->scheme < 0 || o->scheme >= AP_SCHEME_COUNT)
+        return ap_error_set(err, AP_EINVAL, -1, "scheme: unknown scheme %d", (int)o->scheme);
+    if (check_beta(o->beta, err) != AP_OK)
+        return AP_EINVAL;
+    if (!(o->clamp_factor > 0.0 && o->clamp_factor <= 1.0))
+        return ap_error_set(err, AP_EINVAL, -1, "clamp_factor: must be in (0, 1], got %g",
+                            o->clamp_factor);
+    if ((o->grid_rows != 0 || o->grid_cols != 0) && (o->grid_rows < 2 || o->grid_cols < 2))
+        return ap_error_set(err, AP_EINVAL, -1,
+                            "grid: needs at least 2 rows and 2 columns, got %dx%d", o->grid_rows,
+                            o->grid_cols);
+    if ((long long)o->grid_rows * o->grid_cols > INT_MAX) /* [remesh.c]: int sample ids */
+        return ap_error_set(err, AP_ELIMIT, -1, "grid: %dx%d is more than %d samples", o->grid_rows,
+                            o->grid_cols, INT_MAX);
+    if ((int)o->solver < 0 || o->solver >= AP_SOLVER_CHOICE_COUNT)
+        return ap_error_set(err, AP_EINVAL, -1, "solver: unknown solver %d", (int)o->solver);
+    return check_directions(m, o->directions, err);
+}
+
+void ap_plan_free(struct ap_plan *p)
+{
+    if (!p)
+        return;
+    ap_solver_free(p->solver);
+    free(p->alpha);
+    free(p->terms.A);
+    free(p->terms.B);
+    free(p->terms.beta_max);
+    free(p->uv_boundary);
+    free(p->side);
+    ap_topology_free(&p->topo);
+    free(p);
+}
+
+static enum ap_status allocate_plan(struct ap_plan *p, struct ap_error *err)
+{
+    size_t nv = (size_t)p->m->nv, nh = (size_t)p->topo.ring_start[nv] + 1;
+    p->side = calloc(nv, 1);
+    p->uv_boundary = calloc(2 * nv, sizeof *p->uv_boundary);
+    p->terms.A = malloc(nh * sizeof *p->terms.A);
+    p->terms.beta_max = malloc(nv * sizeof *p->terms.beta_max);
+    p->alpha = malloc(nh * sizeof *p->alpha);
+    if (ap_scheme_uses_stretch(p->o.scheme))
+        p->terms.B = malloc(nh * sizeof *p->terms.B);
+    if (!p->side || !p->uv_boundary || !p->terms.A || !p->terms.beta_max || !p->alpha ||
+        (ap_scheme_uses_stretch(p->o.scheme) && !p->terms.B))
+        return ap_error_set(err, AP_ENOMEM, -1, "out of memory for %d vertices", p->m->nv);
+    return AP_OK;
+}
+
+enum ap_status ap_plan_create(const struct ap_mesh *m, const struct ap_options *o,
+                              struct ap_plan **out, struct ap_error *err)
+{
+    struct ap_plan *p = NULL;
+    double t0 = now_ms();
+    enum ap_status st;
+
+    clear_error(err);
+    if (!out)
+        return ap_error_set(err, AP_EINVAL, -1, "no plan to fill");
+    *out = NULL;
+    if (!m || !o)
+        return ap_error_set(err, AP_EINVAL, -1, "no %s", !m ? "mesh" : "options");
+    st = check_options(m, o, err);
+    if (st != AP_OK)
+        return st;
+    p = calloc(1, sizeof *p);
+    if (!p)
+        return ap_error_set(err, AP_ENOMEM, -1, "out of memory for the plan");
+    p->m = m;
+    p->o = *o;
+    st = ap_topology_build(m, &p->topo, err);
+    if (st != AP_OK)
+        goto fail;
+    st = allocate_plan(p, err);
+    if (st != AP_OK)
+        goto fail;
+    st = ap_boundary_to_square(m, &p->topo, o->has_corners ? o->corners : NULL, p->uv_boundary,
+                               p->side, p->corners, err);
+    if (st != AP_OK)
+        goto fail;
+    double t1 = now_ms();
+    p->validate_ms = t1 - t0;
+    st = ap_mesh_terms(m, &p->topo, o->directions, o->scheme, false, o->exec, &p->terms, err);
+    if (st != AP_OK)
+        goto fail;
+    st = ap_solver_create(&p->topo, o->solver, &p->solver, err);
+    if (st != AP_OK)
+        goto fail;
+    p->terms_ms = now_ms() - t1;
+    *out = p;
+    return AP_OK;
+fail:
+    ap_plan_free(p);
+    return st;
+}
+
+enum ap_status ap_plan_set_field(struct ap_plan *p, const double *directions, struct ap_error *err)
+{
+    size_t nv = (size_t)p->m->nv, nh = (size_t)p->topo.ring_start[nv] + 1;
+    bool field_only = ap_scheme_uses_stretch(p->o.scheme);
+    struct ap_mesh_terms fresh = {NULL, NULL, NULL};
+    double t0 = now_ms();
+    enum ap_status st;
+
+    clear_error(err);
+    st = check_directions(p->m, directions, err);
+    if (st != AP_OK)
+        return st;
+    /* Stretch schemes reread A (A_iso) and rewrite it unchanged: shared. */
+    fresh.A = field_only ? p->terms.A : malloc(nh * sizeof *fresh.A);
+    fresh.B = field_only ? malloc(nh * sizeof *fresh.B) : NULL;
+    fresh.beta_max = malloc(nv * sizeof *fresh.beta_max);
+    if (!fresh.A || (field_only && !fresh.B) || !fresh.beta_max) {
+        st = ap_error_set(err, AP_ENOMEM, -1, "out of memory for a new direction field");
+        goto free_fresh;
+    }
+    st = ap_mesh_terms(p->m, &p->topo, directions, p->o.scheme, field_only, p->o.exec, &fresh, err);
+    if (st != AP_OK)
+        goto free_fresh;
+    if (!field_only) {
+        double *t = p->terms.A;
+        p->terms.A = fresh.A;
+        fresh.A = t;
+    }
+    double *t = p->terms.B;
+    p->terms.B = fresh.B;
+    fresh.B = t;
+    t = p->terms.beta_max;
+    p->terms.beta_max = fresh.beta_max;
+    fresh.beta_max = t;
+    p->o.directions = directions;
+    p->terms_ms = now_ms() - t0;
+free_fresh:
+    if (fresh.A != p->terms.A)
+        free(fresh.A);
+    free(fresh.B);
+    free(fresh.beta_max);
+    return st;
+}
+
+void ap_plan_setup_ms(const struct ap_plan *p, double *validate, double *terms)
+{
+    *validate = p->validate_ms;
+    *terms = p->terms_ms;
+}
+
+/* β_max and β_eff statistics over interior vertices; clamped counts the
+ * vertices where the clamp lowered β [G §3.2]. */
+static enum ap_status summarize_betas(struct ap_result *res, struct ap_error *err)
+{
+    double *scratch = malloc((size_t)res->nv * sizeof *scratch + 1);
+
+    if (!scratch)
+        return ap_error_set(err, AP_ENOMEM, -1, "out of memory for statistics");
+    ap_stats_compute(res->beta_max, res->nv, scratch, &res->beta_max_stats);
+    ap_stats_compute(res->beta_eff, res->nv, scratch, &res->beta_eff_stats);
+    free(scratch);
+    if (res->scheme == AP_SCHEME_CLAMPED) {
+        int clamped = 0;
+        for (int v = 0; v < res->nv; v++)
+            if (res->beta_eff[v] < res->beta)
+                clamped++;
+        res->beta_max_stats.clamped = clamped;
+        res->beta_eff_stats.clamped = clamped;
+    }
+    return AP_OK;
+}
+
+/* The result's header and arrays before the solve. */
+static enum ap_status start_result(const struct ap_plan *p, double beta, struct ap_result *res,
+                                   struct ap_error *err)
+{
+    size_t nv = (size_t)p->m->nv;
+    res->scheme = p->o.scheme;
+    res->beta = beta;
+    res->clamp_factor = p->o.clamp_factor;
+    res->nv = p->m->nv;
+    res->nf = p->m->nf;
+    res->n_interior = p->topo.n_interior;
+    res->n_boundary = p->topo.n_boundary;
+    memcpy(res->corners, p->corners, sizeof res->corners);
+    res->uv = malloc(2 * nv * sizeof *res->uv);
+    res->beta_max = malloc(nv * sizeof *res->beta_max);
+    res->beta_eff = malloc(nv * sizeof *res->beta_eff);
+    if (!res->uv || !res->beta_max || !res->beta_eff)
+        return ap_error_set(err, AP_ENOMEM, -1, "out of memory for %d vertices", p->m->nv);
+    memcpy(res->uv, p->uv_boundary, 2 * nv * sizeof *res->uv);
+    memcpy(res->beta_max, p->terms.beta_max, nv * sizeof *res->beta_max);
+    return AP_OK;
+}
+
+/* Validity, distortion, β statistics and the grid of a solved result. */
+static enum ap_status measure_result(const struct ap_plan *p, struct ap_result *res,
+                                     struct ap_error *err)
+{
+    enum ap_status st = ap_validity_check(p->m, res->uv, p->side, &res->validity);
+    if (st != AP_OK)
+        return ap_error_set(err, st, -1, "out of memory while checking validity");
+    ap_distortion_measure(p->m, res->uv, p->o.directions, &res->distortion);
+    st = summarize_betas(res, err);
+    if (st != AP_OK)
+        return st;
+    double t1 = now_ms();
+    if (p->o.grid_rows > 0) {
+        st = ap_remesh_grid(p->m, res->uv, p->o.grid_rows, p->o.grid_cols, &res->grid, err);
+        if (st != AP_OK)
+            return st;
+    }
+    res->ms.remesh = now_ms() - t1;
+    return AP_OK;
+}
+
+enum ap_status ap_plan_run(struct ap_plan *p, double beta, struct ap_result *res,
+                           struct ap_error *err)
+{
+    struct ap_solve_report rep;
+    double t0 = now_ms(), t1;
+    enum ap_status st;
+
+    clear_error(err);
+    if (!res)
+        return ap_error_set(err, AP_EINVAL, -1, "no result to fill");
+    memset(res, 0, sizeof *res);
+    if (!p)
+        return ap_error_set(err, AP_EINVAL, -1, "no plan");
+    st = check_beta(beta, err);
+    if (st != AP_OK)
+        return st;
+    st = start_result(p, beta, res, err);
+    if (st != AP_OK)
+        goto fail;
+    st = ap_mesh_combine(&p->topo, p->o.scheme, beta, p->o.clamp_factor, &p->terms, p->o.exec,
+                         p->alpha, res->beta_eff, &res->negative_weights, err);
+    if (st != AP_OK)
+        goto fail;
+    t1 = now_ms();
+    res->ms.weights = t1 - t0;
+    st = ap_solver_run(p->solver, p->alpha, res->uv, true, p->o.exec, &rep, err);
+    if (st != AP_OK)
+        goto fail;
+    res->solver_name = rep.name;
+    res->residual = rep.residual;
+    res->solver_iterations = rep.iterations;
+    res->ms.solve = now_ms() - t1;
+    st = measure_result(p, res, err);
+    if (st != AP_OK)
+        goto fail;
+    res->ms.total = now_ms() - t0;
+    return AP_OK;
+fail:
+    ap_result_free(res);
+    return st;
+}
