@@ -5,8 +5,9 @@
  *        Applied Mathematics 3 (1987): strength of connection, the first
  *        coarsening pass (§4.2, "A1"), Galerkin coarse operators.
  * [S01]  K. Stüben, "A review of algebraic multigrid", J. Comput. Appl. Math.
- *        128 (2001) §4: direct interpolation with separate positive and
- *        negative parts (eq. 4.7-4.8), interpolation truncation (§4.2.2).
+ *        128 (2001) §4: standard interpolation (strong F neighbours
+ *        eliminated, then the direct formula with separate positive and
+ *        negative parts), interpolation truncation.
  * A is an M-matrix here (convex weights: a_ii = 1, a_ij = -α_ij <= 0, row
  * sums >= 0), the case classical AMG was designed for. It is nonsymmetric;
  * the coarse operator is R A P with R = P^T, as in [S01] for nonsymmetric A.
@@ -18,9 +19,13 @@
  * θ         STRONG_THRESHOLD
  *
  * Parameters (STRONG_THRESHOLD, MAX_INTERP, COARSEST) are the common
- * defaults for 2D problems; docs/PERF.md has the measurements.
+ * defaults for 2D problems; docs/PERF.md has the measurements, and why
+ * direct interpolation (V-cycle factor 0.7 here) and dropping small coarse
+ * entries (divergence) were left.
  */
 #include "core/amg.h"
+
+#include "core/exec.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -30,6 +35,7 @@
 #define MAX_INTERP       4   /* interpolation entries kept per fine row */
 #define COARSEST         400 /* dense LU at or below this many unknowns */
 #define MAX_LEVELS       30
+#define MAX_CHUNKS       16
 #define STALLED          0.9 /* coarse/fine ratio above which coarsening stops */
 #define COARSE_SWEEPS    20  /* Gauss-Seidel sweeps on a large stalled coarsest level */
 
@@ -209,27 +215,70 @@ static int truncate_row(int *c, double *w, int m)
     return MAX_INTERP;
 }
 
-/* Direct interpolation of F row i into c[], w[] [S01 eq. 4.7-4.8]:
- * w_ik = -α a_ik / a_ii (a_ik < 0), -β a_ik / a_ii (a_ik > 0), k ∈ P_i, with
- * α, β the ratios of all negative (positive) off-diagonal entries to those in
- * P_i; positive entries with none in P_i are lumped into the diagonal. */
-static int interpolate_row(const struct ap_csr *A, const unsigned char *strong,
-                           const unsigned char *cf, const int *cidx, int i, int *c, double *w)
+/* Row i with its strong F neighbours eliminated [S01 §4.2.3]: a scratch
+ * row over columns (pos: column -> place, -1 when absent). */
+struct expanded {
+    int *pos;
+    int *col;
+    double *val;
+    unsigned char *interp; /* the column is in P_i */
+    int m;
+};
+
+static void expanded_add(struct expanded *e, int col, double v, bool interp)
+{
+    int q = e->pos[col];
+    if (q < 0) {
+        q = e->pos[col] = e->m++;
+        e->col[q] = col;
+        e->val[q] = 0.0;
+        e->interp[q] = 0;
+    }
+    e->val[q] += v;
+    e->interp[q] |= interp;
+}
+
+/* Standard interpolation of F row i into c[], w[] [S01 §4.2.3]: each strong
+ * F neighbour j is replaced by its own row, e_j ≈ -Σ_k a_jk e_k / a_jj, so
+ * P_i = the strong C points of i and of those j; then the direct formula
+ * [S01 eq. 4.7-4.8] on the new row: w_ik = -α â_ik / â_ii (â_ik < 0),
+ * -β â_ik / â_ii (â_ik > 0), α, β the ratios of all negative (positive)
+ * off-diagonal entries to those in P_i; positive entries with none in P_i
+ * are lumped into the diagonal. */
+static int interpolate_row(const struct ap_csr *A, const double *inv_diag,
+                           const unsigned char *strong, const unsigned char *cf, const int *cidx,
+                           int i, struct expanded *e, int *c, double *w)
 {
     double diag = 0.0, neg = 0.0, pos = 0.0, neg_p = 0.0, pos_p = 0.0;
     int m = 0;
+    e->m = 0;
     for (int k = A->p[i]; k < A->p[i + 1]; k++) {
         int j = A->j[k];
         double a = A->x[k];
         if (j == i) {
             diag += a;
-            continue;
+        } else if (strong[k] && cf[j] == FINE) {
+            double f = a * inv_diag[j];
+            for (int q = A->p[j]; q < A->p[j + 1]; q++) {
+                int kk = A->j[q];
+                if (kk == j)
+                    continue;
+                if (kk == i)
+                    diag -= f * A->x[q];
+                else
+                    expanded_add(e, kk, -f * A->x[q], strong[q] && cf[kk] == COARSE);
+            }
+        } else {
+            expanded_add(e, j, a, strong[k] && cf[j] == COARSE);
         }
+    }
+    for (int q = 0; q < e->m; q++) {
+        double a = e->val[q];
         if (a < 0.0)
             neg += a;
         else
             pos += a;
-        if (strong[k] && cf[j] == COARSE) {
+        if (e->interp[q]) {
             if (a < 0.0)
                 neg_p += a;
             else
@@ -238,42 +287,49 @@ static int interpolate_row(const struct ap_csr *A, const unsigned char *strong,
     }
     if (pos_p == 0.0)
         diag += pos;
-    for (int k = A->p[i]; k < A->p[i + 1]; k++) {
-        int j = A->j[k];
-        double a = A->x[k];
-        if (j == i || !strong[k] || cf[j] != COARSE)
+    for (int q = 0; q < e->m; q++) {
+        double a = e->val[q];
+        e->pos[e->col[q]] = -1;
+        if (!e->interp[q] || a == 0.0 || (a < 0.0 ? neg_p == 0.0 : pos_p == 0.0))
             continue;
-        double ratio = a < 0.0 ? neg / neg_p : pos / pos_p;
-        c[m] = cidx[j];
-        w[m] = -ratio * a / diag;
+        c[m] = cidx[e->col[q]];
+        w[m] = -(a < 0.0 ? neg / neg_p : pos / pos_p) * a / diag;
         m++;
     }
     return truncate_row(c, w, m);
 }
 
-static int build_prolongation(const struct ap_csr *A, const unsigned char *strong,
-                              const unsigned char *cf, int nc, struct ap_csr *P)
+static int build_prolongation(const struct ap_csr *A, const double *inv_diag,
+                              const unsigned char *strong, const unsigned char *cf, int nc,
+                              struct ap_csr *P)
 {
     int n = A->rows, maxrow = 0;
     int *cidx = malloc((size_t)n * sizeof *cidx);
     int *c = NULL;
     double *w = NULL;
+    struct expanded e = {malloc((size_t)n * sizeof(int)), NULL, NULL, NULL, 0};
     int st = -1;
 
     for (int i = 0; i < n; i++)
         if (A->p[i + 1] - A->p[i] > maxrow)
             maxrow = A->p[i + 1] - A->p[i];
+    size_t cap = (size_t)maxrow * (size_t)maxrow + 1;
     P->rows = n;
     P->cols = nc;
     P->p = malloc(((size_t)n + 1) * sizeof *P->p);
     P->j = malloc(((size_t)n * MAX_INTERP + 1) * sizeof *P->j);
     P->x = malloc(((size_t)n * MAX_INTERP + 1) * sizeof *P->x);
-    c = malloc(((size_t)maxrow + 1) * sizeof *c);
-    w = malloc(((size_t)maxrow + 1) * sizeof *w);
-    if (!cidx || !P->p || !P->j || !P->x || !c || !w)
+    c = malloc(cap * sizeof *c);
+    w = malloc(cap * sizeof *w);
+    e.col = malloc(cap * sizeof *e.col);
+    e.val = malloc(cap * sizeof *e.val);
+    e.interp = malloc(cap);
+    if (!cidx || !P->p || !P->j || !P->x || !c || !w || !e.pos || !e.col || !e.val || !e.interp)
         goto free_scratch;
-    for (int i = 0, k = 0; i < n; i++)
+    for (int i = 0, k = 0; i < n; i++) {
         cidx[i] = cf[i] == COARSE ? k++ : -1;
+        e.pos[i] = -1;
+    }
     int nz = 0;
     for (int i = 0; i < n; i++) {
         P->p[i] = nz;
@@ -282,7 +338,7 @@ static int build_prolongation(const struct ap_csr *A, const unsigned char *stron
             P->x[nz++] = 1.0;
             continue;
         }
-        int m = interpolate_row(A, strong, cf, cidx, i, c, w);
+        int m = interpolate_row(A, inv_diag, strong, cf, cidx, i, &e, c, w);
         memcpy(P->j + nz, c, (size_t)m * sizeof *c);
         memcpy(P->x + nz, w, (size_t)m * sizeof *w);
         nz += m;
@@ -293,6 +349,10 @@ free_scratch:
     free(cidx);
     free(c);
     free(w);
+    free(e.pos);
+    free(e.col);
+    free(e.val);
+    free(e.interp);
     return st;
 }
 
@@ -337,66 +397,132 @@ static void sort_row(int *j, double *x, int len)
     }
 }
 
-/* Ac = R A P, row by row with a marker per coarse column; numeric says
- * whether to fill values (second pass) or only count (first pass). */
-static int rap_pass(const struct ap_csr *R, const struct ap_csr *A, const struct ap_csr *P,
-                    int *mark, struct ap_csr *Ac, bool numeric)
+/* The rows [I0, I1) of Ac = R A P, computed by one task into its own
+ * growing buffers; concatenated afterwards. */
+struct rap_chunk {
+    int I0, I1;
+    int *j, *len, *mark; /* len: per row; mark: per coarse column */
+    double *x;
+    int nz, cap;
+    bool failed;
+};
+
+struct rap_job {
+    const struct ap_csr *R, *A, *P;
+    struct rap_chunk *chunk;
+};
+
+static bool reserve(struct rap_chunk *c, int more)
 {
-    int nz = 0;
-    for (int I = 0; I < R->rows; I++) {
-        int start = nz;
-        if (numeric)
-            Ac->p[I] = nz;
+    if (c->nz + more <= c->cap)
+        return true;
+    int cap = 2 * c->cap > c->nz + more ? 2 * c->cap : c->nz + more;
+    int *j = realloc(c->j, (size_t)cap * sizeof *j);
+    if (j)
+        c->j = j;
+    double *x = realloc(c->x, (size_t)cap * sizeof *x);
+    if (x)
+        c->x = x;
+    if (!j || !x)
+        return false;
+    c->cap = cap;
+    return true;
+}
+
+/* Row by row with a marker per coarse column: one pass, the buffers grow. */
+static void rap_rows(void *arg, int c)
+{
+    struct rap_job *job = arg;
+    struct rap_chunk *ch = &job->chunk[c];
+    const struct ap_csr *R = job->R, *A = job->A, *P = job->P;
+    for (int I = ch->I0; I < ch->I1; I++) {
+        int start = ch->nz;
         for (int q = R->p[I]; q < R->p[I + 1]; q++) {
             int i = R->j[q];
             for (int k = A->p[i]; k < A->p[i + 1]; k++) {
-                int j = A->j[k];
+                int jj = A->j[k];
                 double ra = R->x[q] * A->x[k];
-                for (int s = P->p[j]; s < P->p[j + 1]; s++) {
-                    int J = P->j[s];
-                    if (mark[J] < start) {
-                        mark[J] = nz;
-                        if (numeric) {
-                            Ac->j[nz] = J;
-                            Ac->x[nz] = 0.0;
-                        }
-                        nz++;
+                if (!reserve(ch, P->p[jj + 1] - P->p[jj])) {
+                    ch->failed = true;
+                    return;
+                }
+                for (int s = P->p[jj]; s < P->p[jj + 1]; s++) {
+                    int J = P->j[s], m = ch->mark[J];
+                    if (m < start) { /* not yet in this row */
+                        m = ch->mark[J] = ch->nz;
+                        ch->j[ch->nz] = J;
+                        ch->x[ch->nz++] = 0.0;
                     }
-                    if (numeric)
-                        Ac->x[mark[J]] += ra * P->x[s];
+                    ch->x[m] += ra * P->x[s];
                 }
             }
         }
-        if (numeric)
-            sort_row(Ac->j + start, Ac->x + start, nz - start);
+        sort_row(ch->j + start, ch->x + start, ch->nz - start);
+        ch->len[I - ch->I0] = ch->nz - start;
     }
-    return nz;
 }
 
-static int galerkin(const struct ap_csr *R, const struct ap_csr *A, const struct ap_csr *P,
-                    struct ap_csr *Ac)
+static int gather_chunks(struct rap_chunk *ch, int chunks, int nc, struct ap_csr *Ac)
 {
-    int nc = R->rows;
-    int *mark = malloc(((size_t)nc + 1) * sizeof *mark);
-    if (!mark)
+    long nz = 0;
+    for (int c = 0; c < chunks; c++)
+        nz += ch[c].nz;
+    if (nz > 0x7fffffffL)
         return -1;
-    for (int J = 0; J < nc; J++)
-        mark[J] = -1;
-    int nz = rap_pass(R, A, P, mark, Ac, false);
     Ac->rows = Ac->cols = nc;
     Ac->p = malloc(((size_t)nc + 1) * sizeof *Ac->p);
     Ac->j = malloc(((size_t)nz + 1) * sizeof *Ac->j);
     Ac->x = malloc(((size_t)nz + 1) * sizeof *Ac->x);
-    if (!Ac->p || !Ac->j || !Ac->x) {
-        free(mark);
+    if (!Ac->p || !Ac->j || !Ac->x)
         return -1;
+    int at = 0;
+    for (int c = 0; c < chunks; c++) {
+        for (int I = ch[c].I0; I < ch[c].I1; I++) {
+            Ac->p[I] = at;
+            at += ch[c].len[I - ch[c].I0];
+        }
+        memcpy(Ac->j + Ac->p[ch[c].I0], ch[c].j, (size_t)ch[c].nz * sizeof *Ac->j);
+        memcpy(Ac->x + Ac->p[ch[c].I0], ch[c].x, (size_t)ch[c].nz * sizeof *Ac->x);
     }
-    for (int J = 0; J < nc; J++)
-        mark[J] = -1;
-    rap_pass(R, A, P, mark, Ac, true);
-    Ac->p[nc] = nz;
-    free(mark);
+    Ac->p[nc] = at;
     return 0;
+}
+
+/* Ac = R A P, in chunks of coarse rows on ex. */
+static int galerkin(const struct ap_csr *R, const struct ap_csr *A, const struct ap_csr *P,
+                    const struct ap_exec *ex, struct ap_csr *Ac)
+{
+    int nc = R->rows, chunks = ap_exec_workers(ex), rc = -1;
+    if (chunks > 1 && nc < 20000)
+        chunks = 1; /* small levels: not worth a thread */
+    struct rap_chunk ch[MAX_CHUNKS];
+    struct rap_job job = {R, A, P, ch};
+    if (chunks > MAX_CHUNKS)
+        chunks = MAX_CHUNKS;
+    memset(ch, 0, sizeof ch);
+    for (int c = 0; c < chunks; c++) {
+        ch[c].I0 = (int)((long long)nc * c / chunks);
+        ch[c].I1 = (int)((long long)nc * (c + 1) / chunks);
+        ch[c].len = malloc(((size_t)(ch[c].I1 - ch[c].I0) + 1) * sizeof *ch[c].len);
+        ch[c].mark = malloc(((size_t)nc + 1) * sizeof *ch[c].mark);
+        if (!ch[c].len || !ch[c].mark || !reserve(&ch[c], 16 * (ch[c].I1 - ch[c].I0) + 16))
+            goto free_chunks;
+        for (int J = 0; J < nc; J++)
+            ch[c].mark[J] = -1;
+    }
+    ap_exec_for(ex, chunks, rap_rows, &job);
+    for (int c = 0; c < chunks; c++)
+        if (ch[c].failed)
+            goto free_chunks;
+    rc = gather_chunks(ch, chunks, nc, Ac);
+free_chunks:
+    for (int c = 0; c < chunks; c++) {
+        free(ch[c].j);
+        free(ch[c].x);
+        free(ch[c].len);
+        free(ch[c].mark);
+    }
+    return rc;
 }
 
 /* ---------------------------------------------------------------- setup */
@@ -423,7 +549,7 @@ static enum ap_status inverse_diagonal(struct level *L, int l, struct ap_error *
 /* The next level below level l: strength, coarsening, P, R, R A P. Returns
  * 1 when coarsening stalls (level l stays the coarsest), 0 on success, -1
  * when out of memory. */
-static int coarsen_level(struct ap_amg *h, int l)
+static int coarsen_level(struct ap_amg *h, int l, const struct ap_exec *ex)
 {
     struct level *L = &h->lev[l], *C = &h->lev[l + 1];
     const struct ap_csr *A = &L->A;
@@ -454,8 +580,8 @@ static int coarsen_level(struct ap_amg *h, int l)
         rc = 1;
         goto free_scratch;
     }
-    if (build_prolongation(A, strong, cf, nc, &L->P) != 0 || transpose(&L->P, &L->R) != 0 ||
-        galerkin(&L->R, A, &L->P, &C->A) != 0)
+    if (build_prolongation(A, L->inv_diag, strong, cf, nc, &L->P) != 0 ||
+        transpose(&L->P, &L->R) != 0 || galerkin(&L->R, A, &L->P, ex, &C->A) != 0)
         goto free_scratch;
     rc = 0;
 free_scratch:
@@ -508,7 +634,8 @@ static enum ap_status factor_coarsest(struct ap_amg *h, struct ap_error *err)
     return AP_OK;
 }
 
-enum ap_status ap_amg_setup(const struct ap_csr *A, struct ap_amg **out, struct ap_error *err)
+enum ap_status ap_amg_setup(const struct ap_csr *A, const struct ap_exec *ex, struct ap_amg **out,
+                            struct ap_error *err)
 {
     struct ap_amg *h = calloc(1, sizeof *h);
     enum ap_status st;
@@ -525,7 +652,7 @@ enum ap_status ap_amg_setup(const struct ap_csr *A, struct ap_amg **out, struct 
             goto fail;
         if (h->lev[l].A.rows <= COARSEST || l + 1 == MAX_LEVELS)
             break;
-        int rc = coarsen_level(h, l);
+        int rc = coarsen_level(h, l, ex);
         if (rc < 0) {
             st = ap_error_set(err, AP_ENOMEM, -1, "out of memory for the multigrid hierarchy");
             goto fail;
@@ -633,17 +760,32 @@ static inline double row_residual(const struct ap_csr *A, int i, const double *b
     return (s0 + s1) + (s2 + s3);
 }
 
-/* One Gauss-Seidel sweep, forward or backward: x_i += (b_i - (A x)_i) / a_ii. */
+/* One Gauss-Seidel sweep, x_i += (b_i - (A x)_i) / a_ii, in the order
+ * 0, h, 1, h+1, ... (h = n/2; the backward sweep is its exact reverse).
+ * Rows i and i+h are far apart in the mesh, so the processor overlaps their
+ * dependency chains; a plain 0, 1, 2, ... order waits on each row's
+ * predecessor (docs/PERF.md). Still one fixed sequential order: a linear,
+ * deterministic smoother. */
 static void gauss_seidel(const struct level *L, const double *b, double *x, bool forward)
 {
     const struct ap_csr *A = &L->A;
-    int n = A->rows;
-    if (forward)
-        for (int i = 0; i < n; i++)
-            x[i] += row_residual(A, i, b, x) * L->inv_diag[i];
-    else
-        for (int i = n - 1; i >= 0; i--)
-            x[i] += row_residual(A, i, b, x) * L->inv_diag[i];
+    const double *d = L->inv_diag;
+    int n = A->rows, h = n / 2;
+    if (forward) {
+        for (int i = 0; i < h; i++) {
+            x[i] += row_residual(A, i, b, x) * d[i];
+            x[i + h] += row_residual(A, i + h, b, x) * d[i + h];
+        }
+        if (n % 2)
+            x[n - 1] += row_residual(A, n - 1, b, x) * d[n - 1];
+    } else {
+        if (n % 2)
+            x[n - 1] += row_residual(A, n - 1, b, x) * d[n - 1];
+        for (int i = h - 1; i >= 0; i--) {
+            x[i + h] += row_residual(A, i + h, b, x) * d[i + h];
+            x[i] += row_residual(A, i, b, x) * d[i];
+        }
+    }
 }
 
 static void solve_coarsest(const struct ap_amg *h, const double *b, double *x)

@@ -13,14 +13,17 @@
 
 #include "ap.h"
 #include "csr.h"
+#include "exec.h"
 
 struct ap_amg;      /* the hierarchy: read-only once built, shareable by threads */
 struct ap_amg_work; /* one solve's vectors: one per concurrent solve */
 
 /* Builds the hierarchy of A (borrowed: it must outlive the hierarchy; its
- * diagonal must be positive). On failure *out is NULL: AP_ENOMEM, or AP_ESOLVE
- * when a coarse diagonal vanishes (not an M-matrix). */
-enum ap_status ap_amg_setup(const struct ap_csr *A, struct ap_amg **out, struct ap_error *err);
+ * diagonal must be positive); the Galerkin products run in chunks on ex
+ * (NULL: serial; the result does not depend on it). On failure *out is NULL:
+ * AP_ENOMEM, or AP_ESOLVE when a coarse diagonal vanishes (not an M-matrix). */
+enum ap_status ap_amg_setup(const struct ap_csr *A, const struct ap_exec *ex, struct ap_amg **out,
+                            struct ap_error *err);
 void ap_amg_free(struct ap_amg *h); /* NULL-safe */
 
 int ap_amg_levels(const struct ap_amg *h);

@@ -40,10 +40,14 @@
  * convex weights gives ~1e-15, so only a numerically singular A gets here. */
 #define MAX_RESIDUAL 1e-6
 
-/* The iterative stopping rule: tight enough that the UVs agree with a
- * direct solve to 1e-8 on every test mesh (docs/PERF.md, test_solve.c). */
-#define AMG_RTOL  1e-12
-#define AMG_MAXIT 300
+/* The iterative stopping rule: ||r|| / ||b|| <= min(AMG_RTOL_MAX,
+ * AMG_RTOL_SCALE / sqrt(n)). The error of the UVs grew as ~0.3 sqrt(n) times
+ * the relative residual on the bench disks (docs/PERF.md), so this keeps it
+ * near 1e-9, ten times inside the 1e-8 agreement with a direct solve that
+ * test_solve.c checks. */
+#define AMG_RTOL_SCALE 3e-9
+#define AMG_RTOL_MAX   1e-10
+#define AMG_MAXIT      200
 
 /* Below this many unknowns KLU is faster than UMFPACK (docs/PERF.md). */
 #define KLU_MAX_UNKNOWNS 15000
@@ -60,7 +64,7 @@
 #define KLU_NAME                                                                                   \
     "KLU " STR(KLU_MAIN_VERSION) "." STR(KLU_SUB_VERSION) "." STR(                                 \
         KLU_SUBSUB_VERSION) " (AMD ordering)"
-#define AMG_NAME "BiCGStab + classical AMG V(1,1) (Ruge-Stueben, direct interpolation)"
+#define AMG_NAME "BiCGStab + classical AMG V(1,1) (Ruge-Stueben, standard interpolation)"
 
 struct ap_solver {
     const struct ap_topology *t;
@@ -380,8 +384,9 @@ static void amg_coordinate(void *arg, int i)
     if (!task->warm)
         memset(x, 0, n * sizeof *x);
     void *ctx[2] = {(void *)task->h, w};
+    double rtol = fmin(AMG_RTOL_MAX, AMG_RTOL_SCALE / sqrt((double)n));
     task->st[i] =
-        ap_bicgstab(&s->A, s->b + i * n, x, precondition, ctx, AMG_RTOL, AMG_MAXIT, &task->kr[i]);
+        ap_bicgstab(&s->A, s->b + i * n, x, precondition, ctx, rtol, AMG_MAXIT, &task->kr[i]);
     ap_amg_work_free(w);
 }
 
@@ -390,7 +395,7 @@ static enum ap_status solve_amg(struct ap_solver *s, bool warm, const struct ap_
 {
     struct ap_amg *h = NULL;
     struct amg_task task = {s, NULL, warm && s->have_x, {AP_OK, AP_OK}, {{0}, {0}}};
-    enum ap_status st = ap_amg_setup(&s->A, &h, err);
+    enum ap_status st = ap_amg_setup(&s->A, ex, &h, err);
 
     if (st != AP_OK)
         return st;

@@ -212,7 +212,7 @@ static void check_linear_reproduction(int nx, int ny, double jitter)
     }
     CHECK(worst < 1e-10, "interior not reproduced (%s): max error %g",
           ap_solver_name(fx.t.n_interior), worst);
-    CHECK(res >= 0.0 && res < 1e-12, "residual %g", res);
+    CHECK(res >= 0.0 && res < 1e-10, "residual %g", res); /* the AMG path stops near 1e-11 */
     fixture_free(&fx);
 }
 
@@ -221,7 +221,7 @@ static void test_linear_reproduction(void)
     check_linear_reproduction(13, 9, 0.6);
 }
 
-/* Above the size where the solve switches from KLU to UMFPACK. A smaller
+/* Above the size where the solve switches from KLU to AMG. A smaller
  * jitter: among 17k vertices, +-0.3 h can push one across a diagonal, and
  * the fixture's mean-value weights assume unflipped triangles. */
 static void test_linear_reproduction_large(void)
@@ -364,7 +364,7 @@ int main(int argc, char **argv)
     static const struct test_case cases[] = {
         {"mean-value weights reproduce a linear function (boundary at its positions)",
          test_linear_reproduction},
-        {"the same above the KLU/UMFPACK switch (17k unknowns)", test_linear_reproduction_large},
+        {"the same above the KLU/AMG switch (17k unknowns)", test_linear_reproduction_large},
         {"boundary UVs are left as given", test_boundary_untouched},
         {"uniform weights: small residual, interior inside the square", test_uniform_weights},
         {"a singular system is AP_ESOLVE with detail, uv untouched", test_singular_is_esolve},
