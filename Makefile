@@ -92,7 +92,19 @@ sanitize:
 	$(MAKE) BUILD=$(BUILD)/san OPT="-O1 -g -fno-omit-frame-pointer" \
 	    SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined" test
 
-bench: all $(BENCH_BIN)
+# CGAL 5.5's parameterization, the bench's reference point: only when Debian's
+# libcgal-dev and libeigen3-dev are there (scripts/install-deps.sh --bench).
+CXX       ?= c++
+CGAL_HDR   = /usr/include/CGAL/Surface_mesh_parameterization/parameterize.h
+EIGEN_HDR  = /usr/include/eigen3/Eigen/Sparse
+CGAL_BENCH = $(if $(and $(wildcard $(CGAL_HDR)),$(wildcard $(EIGEN_HDR))),$(BUILD)/bench/cgal_bench)
+
+$(BUILD)/bench/cgal_bench: tests/bench/cgal_bench.cpp
+	@mkdir -p $(dir $@)
+	$(CXX) -std=c++17 -O2 -DNDEBUG -DCGAL_EIGEN3_ENABLED -I/usr/include/eigen3 -o $@ $< -lgmp -lmpfr
+
+bench: all $(BENCH_BIN) $(CGAL_BENCH)
+	@[ -n "$(CGAL_BENCH)" ] || echo "bench: CGAL or Eigen is not installed: no CGAL column (scripts/install-deps.sh --bench)"
 	BUILD=$(BUILD) tests/bench/run.sh
 
 # core/ is pure numerics: it must not reach for HTTP, JSON or threads.

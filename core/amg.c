@@ -462,6 +462,9 @@ static void rap_rows(void *arg, int c)
     }
 }
 
+/* Ac from the chunks: the first chunk's buffers grow into Ac's arrays (no
+ * fresh copy of the level: page faults on new memory are a large share of
+ * the setup), the others are appended. */
 static int gather_chunks(struct rap_chunk *ch, int chunks, int nc, struct ap_csr *Ac)
 {
     long nz = 0;
@@ -471,18 +474,28 @@ static int gather_chunks(struct rap_chunk *ch, int chunks, int nc, struct ap_csr
         return -1;
     Ac->rows = Ac->cols = nc;
     Ac->p = malloc(((size_t)nc + 1) * sizeof *Ac->p);
-    Ac->j = malloc(((size_t)nz + 1) * sizeof *Ac->j);
-    Ac->x = malloc(((size_t)nz + 1) * sizeof *Ac->x);
-    if (!Ac->p || !Ac->j || !Ac->x)
+    int *j = realloc(ch[0].j, ((size_t)nz + 1) * sizeof *j);
+    if (j)
+        ch[0].j = j;
+    double *x = realloc(ch[0].x, ((size_t)nz + 1) * sizeof *x);
+    if (x)
+        ch[0].x = x;
+    if (!Ac->p || !j || !x)
         return -1;
+    Ac->j = j;
+    Ac->x = x;
+    ch[0].j = NULL;
+    ch[0].x = NULL;
     int at = 0;
     for (int c = 0; c < chunks; c++) {
         for (int I = ch[c].I0; I < ch[c].I1; I++) {
             Ac->p[I] = at;
             at += ch[c].len[I - ch[c].I0];
         }
-        memcpy(Ac->j + Ac->p[ch[c].I0], ch[c].j, (size_t)ch[c].nz * sizeof *Ac->j);
-        memcpy(Ac->x + Ac->p[ch[c].I0], ch[c].x, (size_t)ch[c].nz * sizeof *Ac->x);
+        if (c > 0) {
+            memcpy(Ac->j + Ac->p[ch[c].I0], ch[c].j, (size_t)ch[c].nz * sizeof *Ac->j);
+            memcpy(Ac->x + Ac->p[ch[c].I0], ch[c].x, (size_t)ch[c].nz * sizeof *Ac->x);
+        }
     }
     Ac->p[nc] = at;
     return 0;

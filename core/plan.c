@@ -31,6 +31,7 @@
 
 #include "core/boundary.h"
 #include "core/distortion.h"
+#include "core/exec.h"
 #include "core/remesh.h"
 #include "core/solve.h"
 #include "core/stats.h"
@@ -284,24 +285,62 @@ static enum ap_status start_result(const struct ap_plan *p, double beta, struct 
     return AP_OK;
 }
 
-/* Validity, distortion, β statistics and the grid of a solved result. */
+/* The four measurements of a solved result are independent (each reads the
+ * UVs and writes its own part of the result): tasks on the executor. */
+struct measure_job {
+    const struct ap_plan *p;
+    struct ap_result *res;
+    enum ap_status st[4];
+    struct ap_error err[4];
+};
+
+static void measure_task(void *arg, int i)
+{
+    struct measure_job *job = arg;
+    const struct ap_plan *p = job->p;
+    struct ap_result *res = job->res;
+    struct ap_error *err = &job->err[i];
+    double t0 = now_ms();
+
+    job->st[i] = AP_OK;
+    switch (i) {
+    case 0: /* the grid first: the longest task */
+        if (p->o.grid_rows > 0)
+            job->st[i] =
+                ap_remesh_grid(p->m, res->uv, p->o.grid_rows, p->o.grid_cols, &res->grid, err);
+        res->ms.remesh = now_ms() - t0;
+        break;
+    case 1:
+        job->st[i] = ap_validity_check(p->m, res->uv, p->side, &res->validity);
+        if (job->st[i] != AP_OK)
+            ap_error_set(err, job->st[i], -1, "out of memory while checking validity");
+        break;
+    case 2:
+        ap_distortion_measure(p->m, res->uv, p->o.directions, &res->distortion);
+        break;
+    default:
+        job->st[i] = summarize_betas(res, err);
+        break;
+    }
+}
+
+/* Validity, distortion, β statistics and the grid of a solved result; the
+ * first failure (in task order) is reported. */
 static enum ap_status measure_result(const struct ap_plan *p, struct ap_result *res,
                                      struct ap_error *err)
 {
-    enum ap_status st = ap_validity_check(p->m, res->uv, p->side, &res->validity);
-    if (st != AP_OK)
-        return ap_error_set(err, st, -1, "out of memory while checking validity");
-    ap_distortion_measure(p->m, res->uv, p->o.directions, &res->distortion);
-    st = summarize_betas(res, err);
-    if (st != AP_OK)
-        return st;
-    double t1 = now_ms();
-    if (p->o.grid_rows > 0) {
-        st = ap_remesh_grid(p->m, res->uv, p->o.grid_rows, p->o.grid_cols, &res->grid, err);
-        if (st != AP_OK)
-            return st;
+    struct measure_job job;
+    memset(&job, 0, sizeof job);
+    job.p = p;
+    job.res = res;
+    ap_exec_for(p->o.exec, 4, measure_task, &job);
+    for (int i = 0; i < 4; i++) {
+        if (job.st[i] != AP_OK) {
+            if (err)
+                *err = job.err[i];
+            return job.st[i];
+        }
     }
-    res->ms.remesh = now_ms() - t1;
     return AP_OK;
 }
 

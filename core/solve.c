@@ -70,10 +70,12 @@ struct ap_solver {
     const struct ap_topology *t;
     enum ap_solver_choice method;
     struct ap_csr A;
-    int *slot;   /* ring entry -> index in A.x, -1 for a boundary neighbour */
-    double *b;   /* 2n: b_u then b_v */
-    double *x;   /* 2n: the last solution */
-    bool have_x; /* x is the last successful run's solution */
+    int *slot;                /* ring entry -> index in A.x, -1 for a boundary neighbour */
+    double *b;                /* 2n: b_u then b_v */
+    double *x;                /* 2n: the last solution */
+    bool have_x;              /* x is the last successful run's solution */
+    struct ap_amg *amg;       /* the last run's hierarchy (level 0 is A itself) */
+    int amg_fresh_iterations; /* what it took when it was built */
     void *umf_symbolic;
     klu_symbolic *klu_sym;
     klu_common klu;
@@ -227,6 +229,7 @@ void ap_solver_free(struct ap_solver *s)
         umfpack_di_free_symbolic(&s->umf_symbolic);
     if (s->klu_sym)
         klu_free_symbolic(&s->klu_sym, &s->klu);
+    ap_amg_free(s->amg);
     ap_csr_free(&s->A);
     free(s->slot);
     free(s->b);
@@ -390,24 +393,51 @@ static void amg_coordinate(void *arg, int i)
     ap_amg_work_free(w);
 }
 
-static enum ap_status solve_amg(struct ap_solver *s, bool warm, const struct ap_exec *ex,
-                                int *iterations, bool *converged, struct ap_error *err)
+/* Both coordinates on hierarchy h, side by side on ex. */
+static enum ap_status run_coordinates(struct ap_solver *s, const struct ap_amg *h, bool warm,
+                                      const struct ap_exec *ex, int *iterations, bool *converged,
+                                      struct ap_error *err)
 {
-    struct ap_amg *h = NULL;
-    struct amg_task task = {s, NULL, warm && s->have_x, {AP_OK, AP_OK}, {{0}, {0}}};
-    enum ap_status st = ap_amg_setup(&s->A, ex, &h, err);
-
-    if (st != AP_OK)
-        return st;
-    task.h = h;
+    struct amg_task task = {s, h, warm, {AP_OK, AP_OK}, {{0}, {0}}};
     ap_exec_for(ex, 2, amg_coordinate, &task);
-    ap_amg_free(h);
     if (task.st[0] != AP_OK || task.st[1] != AP_OK)
         return ap_error_set(err, AP_ENOMEM, -1, "no memory for the iterative solve");
     *iterations = task.kr[0].iterations > task.kr[1].iterations ? task.kr[0].iterations
                                                                 : task.kr[1].iterations;
     *converged = task.kr[0].converged && task.kr[1].converged;
     return AP_OK;
+}
+
+/* A warm run (the next β of a sweep) first tries the previous run's
+ * hierarchy: the pattern is the same and the coarse levels of a nearby β
+ * still precondition well, so the setup is saved. The hierarchy is rebuilt
+ * when that fails to converge, and dropped for the next run when it needed
+ * more than 1.5 times the iterations it took when fresh (plus one): a setup
+ * costs about as much as half a solve (docs/PERF.md). */
+#define REUSE_SLOWDOWN 1.5
+
+static enum ap_status solve_amg(struct ap_solver *s, bool warm, const struct ap_exec *ex,
+                                int *iterations, bool *converged, struct ap_error *err)
+{
+    enum ap_status st;
+    if (warm && s->amg) {
+        st = run_coordinates(s, s->amg, true, ex, iterations, converged, err);
+        if (st != AP_OK || *converged) {
+            if (st == AP_OK && *iterations > REUSE_SLOWDOWN * s->amg_fresh_iterations + 1) {
+                ap_amg_free(s->amg);
+                s->amg = NULL;
+            }
+            return st;
+        }
+    }
+    ap_amg_free(s->amg);
+    s->amg = NULL;
+    st = ap_amg_setup(&s->A, ex, &s->amg, err);
+    if (st != AP_OK)
+        return st;
+    st = run_coordinates(s, s->amg, warm, ex, iterations, converged, err);
+    s->amg_fresh_iterations = *iterations;
+    return st;
 }
 
 /* ---------------------------------------------------------------- run */

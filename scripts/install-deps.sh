@@ -3,12 +3,13 @@
 # only those that are missing. Used by the README, .ci/run and docker/.
 #   scripts/install-deps.sh            build + tests (+ nginx for the scale-out test)
 #   scripts/install-deps.sh --build    build only (the Dockerfile's build stage)
-#   scripts/install-deps.sh --bench    also the load generator for `make bench`
+#   scripts/install-deps.sh --bench    also the load generator and CGAL (the reference
+#                                      point) for `make bench`
 set -eu
 
 BUILD_PKGS="build-essential pkg-config libsuitesparse-dev libopenblas-dev libmicrohttpd-dev libcjson-dev"
 TEST_PKGS="libcurl4-openssl-dev curl nginx-light"
-BENCH_PKGS="wrk"
+BENCH_PKGS="wrk libcgal-dev libeigen3-dev libgmp-dev libmpfr-dev"
 
 case "${1:-}" in
 --build) PKGS="$BUILD_PKGS" ;;

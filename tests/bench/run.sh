@@ -4,12 +4,20 @@
 # one mktemp -d folder under /tmp, removed on exit.
 #
 # Core: generated bumpy disk patches (~10k, 100k, 1M vertices, radial unit
-# field) and the shared meshes (radial unit field generated here), each run
-# through the whole CLI (--scheme clamped, --grid 256x256, --out-json) several
-# times after one warm-up run; the warm-up's beta_max median m sets
-# beta = BENCH_BETA_FACTOR * m, so a good share of vertices is clamped. Prints
-# medians of the wall time, of every timing_ms stage, of read/write
-# (= wall - total, per run) and of the peak RSS.
+# field; add 4000000 to BENCH_SIZES for 4M) and the shared meshes (radial unit
+# field generated here), each run through the whole CLI (--scheme clamped,
+# --grid 256x256, --out-json) several times after one warm-up run; the
+# warm-up's beta_max median m sets beta = BENCH_BETA_FACTOR * m, so a good
+# share of vertices is clamped. Prints medians of the wall time, of every
+# timing_ms stage, of read/write (= wall - total, per run) and of the peak RSS.
+# In the same run, interleaved: the "before" CLI (the BENCH_BEFORE_REF
+# branch, main by default, built from `git archive` into the bench folder)
+# and CGAL 5.5's mean-value parameterization onto the square
+# (build/bench/cgal_bench, built by make bench when libcgal-dev and
+# libeigen3-dev are installed; once per mesh, at most BENCH_CGAL_TIMEOUT s).
+# Solve paths: build/bench/solver_bench on the 100k (and 1M) disk: every
+# solver forced, serial and on two threads, and a 6-value beta sweep through
+# one plan against 6 separate requests.
 # HTTP: anisoparamd on an ephemeral port; wrk, 16 connections for 10 s, POST
 # /v1/parameterize?grid=32x32 with bunny_patch_2k.obj as a raw OBJ body; then
 # one 100k-vertex request by curl (median of several) against the CLI on the
@@ -19,7 +27,8 @@
 # ("10000 100000 1000000"), BENCH_RUNS (5), BENCH_RUNS_LARGE (3, for
 # >= 500k vertices), BENCH_HTTP_RUNS (7, the 100k requests and CLI runs,
 # interleaved), BENCH_BETA_FACTOR (10), BENCH_WRK_SECONDS (10),
-# BENCH_WRK_THREADS (2).
+# BENCH_WRK_THREADS (2), BENCH_BEFORE_REF (main; "none" skips the column),
+# BENCH_CGAL_TIMEOUT (900), BENCH_SOLVER_SIZES ("100000 1000000"; "" skips).
 
 BUILD=${BUILD:-build}
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -32,12 +41,17 @@ BETA_FACTOR=${BENCH_BETA_FACTOR:-10}
 WRK_SECONDS=${BENCH_WRK_SECONDS:-10}
 WRK_THREADS=${BENCH_WRK_THREADS:-2}
 GRID=256x256
+BEFORE_REF=${BENCH_BEFORE_REF:-main}
+CGAL_TIMEOUT=${BENCH_CGAL_TIMEOUT:-900}
+SOLVER_SIZES=${BENCH_SOLVER_SIZES-"100000 1000000"}
 
 CLI=$BUILD/anisoparam
 DAEMON=$BUILD/anisoparamd
 PEAK=$BUILD/bench/peak_rss
 JGET=$BUILD/bench/json_get
 GEN=$BUILD/bench/gen_mesh
+CGAL=$BUILD/bench/cgal_bench
+SOLVERB=$BUILD/bench/solver_bench
 
 for tool in "$CLI" "$PEAK" "$JGET" "$GEN"; do
     if [ ! -x "$tool" ]; then
@@ -48,7 +62,7 @@ done
 # Absolute paths: the tools are run from any folder.
 abs() { case $1 in /*) echo "$1" ;; *) echo "$(pwd)/$1" ;; esac; }
 CLI=$(abs "$CLI"); DAEMON=$(abs "$DAEMON"); PEAK=$(abs "$PEAK")
-JGET=$(abs "$JGET"); GEN=$(abs "$GEN")
+JGET=$(abs "$JGET"); GEN=$(abs "$GEN"); CGAL=$(abs "$CGAL"); SOLVERB=$(abs "$SOLVERB")
 
 tmp=$(mktemp -d /tmp/anisoparam-bench.XXXXXX) || exit 1
 daemon_pid=
@@ -114,12 +128,29 @@ for f in "$MESHES"/*.obj; do
 done
 [ -f "$MESHES/bunny_patch_2k.obj" ] || echo "bench: no shared meshes in $MESHES (set AP_MESHES)"
 
+# ---------------------------------------------------------------- before
+BEFORE=
+if [ "$BEFORE_REF" != none ]; then
+    mkdir -p "$tmp/before"
+    if git -C "$root" archive "$BEFORE_REF" 2>"$tmp/before.log" | tar -x -C "$tmp/before" &&
+        make -C "$tmp/before" -j2 BUILD=build build/anisoparam >>"$tmp/before.log" 2>&1; then
+        BEFORE=$tmp/before/build/anisoparam
+        echo "== before: $BEFORE_REF ($(git -C "$root" rev-parse --short "$BEFORE_REF")) built in $tmp/before"
+    else
+        echo "bench: could not build $BEFORE_REF for the before column:" >&2
+        tail -5 "$tmp/before.log" >&2
+    fi
+fi
+[ -x "$CGAL" ] || echo "== CGAL column skipped: $CGAL is not built (scripts/install-deps.sh --bench, then make bench)"
+
 # ---------------------------------------------------------------- core
-# run_cli NAME MESH DIRS BETA -> runs the CLI once under peak_rss, appends a
-# line "wall rss validate weights solve remesh total cpu" to $tmp/NAME.runs.
+# run_cli NAME MESH DIRS BETA [CLI SUFFIX] -> runs a CLI once under peak_rss,
+# appends a line "wall rss validate weights solve remesh total cpu" to
+# $tmp/NAME.runs (NAME.SUFFIX.runs for another CLI).
 run_cli() {
     rm -f "$tmp/out.json"
-    if ! "$PEAK" "$tmp/rep" "$CLI" --scheme clamped --beta "$4" --directions "$3" \
+    runs_file="$tmp/$1${6:+.$6}.runs"
+    if ! "$PEAK" "$tmp/rep" "${5:-$CLI}" --scheme clamped --beta "$4" --directions "$3" \
         --grid "$GRID" --out-json "$tmp/out.json" "$2" >"$tmp/cli.log" 2>&1; then
         echo "bench: CLI failed on $1:" >&2
         cat "$tmp/cli.log" >&2
@@ -128,7 +159,20 @@ run_cli() {
     rep=$(cat "$tmp/rep")
     t=$("$JGET" "$tmp/out.json" timing_ms.validate timing_ms.weights timing_ms.solve \
         timing_ms.remesh timing_ms.total | tr '\n' ' ')
-    echo "$(field wall_ms "$rep") $(field rss_kb "$rep") $t $(field cpu_ms "$rep")" >>"$tmp/$1.runs"
+    echo "$(field wall_ms "$rep") $(field rss_kb "$rep") $t $(field cpu_ms "$rep")" >>"$runs_file"
+}
+
+# run_cgal NAME MESH -> one CGAL run under peak_rss: "wall rss read param" in NAME.cgal.
+run_cgal() {
+    [ -x "$CGAL" ] || return 0
+    if "$PEAK" "$tmp/rep" timeout "$CGAL_TIMEOUT" "$CGAL" "$2" >"$tmp/cgal.out" 2>&1; then
+        rep=$(cat "$tmp/rep")
+        line=$(grep '^cgal ' "$tmp/cgal.out")
+        echo "$(field wall_ms "$rep") $(field rss_kb "$rep") $(field read_ms "$line") \
+$(field param_ms "$line")" >"$tmp/$1.cgal"
+    else
+        echo "bench: CGAL failed or timed out (${CGAL_TIMEOUT} s) on $1: $(tail -1 "$tmp/cgal.out")" >&2
+    fi
 }
 
 col() { awk -v c="$1" '{ print $c }' "$2" | median; }
@@ -161,13 +205,15 @@ for name in $mesh_list; do
     beta=$(calc "$BETA_FACTOR * $bmed")
     case $beta in NA|0) beta=1 ;; esac
     echo "$beta" >"$tmp/$name.beta"
-    rm -f "$tmp/$name.runs"
+    rm -f "$tmp/$name.runs" "$tmp/$name.before.runs"
     ok=1
     i=0
     while [ $i -lt "$runs" ]; do
         run_cli "$name" "$mesh" "$dirs" "$beta" || { ok=0; break; }
+        [ -z "$BEFORE" ] || run_cli "$name" "$mesh" "$dirs" "$beta" "$BEFORE" before || true
         i=$((i + 1))
     done
+    run_cgal "$name" "$mesh"
     if [ $ok -eq 0 ]; then
         failed=1
         continue
@@ -191,6 +237,43 @@ for name in $mesh_list; do
 done
 
 [ -n "$solver" ] && echo "   solver: $solver"
+
+echo
+echo "== current vs before ($BEFORE_REF) vs CGAL 5.5 MVC onto the square (same meshes, same run)"
+echo "   wall ms: medians (CGAL: one run, its own read + parameterize; no grid, no JSON);"
+echo "   peak RSS MB; speedup = before / current, CGAL x = CGAL / current"
+printf '%-16s %8s %10s %10s %8s %9s %9s %10s %9s %9s %8s\n' mesh vertices current before \
+    speedup curMB beforeMB CGAL CGALparam CGALMB "CGAL x"
+for name in $mesh_list; do
+    [ -f "$tmp/$name.runs" ] || continue
+    nv=$(grep -c '^v ' "$tmp/$name.obj")
+    cur=$(col 1 "$tmp/$name.runs")
+    cur_mb=$(awk '{ print $2 * 1024 / 1e6 }' "$tmp/$name.runs" | median)
+    bef=NA; bef_mb=NA; cg=NA; cg_param=NA; cg_mb=NA
+    if [ -f "$tmp/$name.before.runs" ]; then
+        bef=$(col 1 "$tmp/$name.before.runs")
+        bef_mb=$(awk '{ print $2 * 1024 / 1e6 }' "$tmp/$name.before.runs" | median)
+    fi
+    if [ -f "$tmp/$name.cgal" ]; then
+        # shellcheck disable=SC2046 # four numbers, split on purpose
+        set -- $(cat "$tmp/$name.cgal")
+        cg=$1; cg_mb=$(calc "$2 * 1024 / 1e6"); cg_param=$4
+    fi
+    echo "$name $cur $bef $cg" >>"$tmp/compare.summary"
+    printf '%-16s %8s %10.1f %10s %8s %9.0f %9s %10s %9s %9s %8s\n' "$name" "$nv" "$cur" "$bef" \
+        "$(calc "$bef / $cur")" "$cur_mb" "$bef_mb" "$cg" "$cg_param" "$cg_mb" "$(calc "$cg / $cur")"
+done
+
+# ---------------------------------------------------------------- solve paths
+if [ -n "$SOLVER_SIZES" ] && [ -x "$SOLVERB" ]; then
+    echo
+    echo "== solve paths (build/bench/solver_bench: every solver forced; ms; max|duv| vs UMFPACK)"
+    for n in $SOLVER_SIZES; do
+        [ -f "$tmp/disk_$n.obj" ] || continue
+        OPENBLAS_NUM_THREADS=1 "$SOLVERB" "$tmp/disk_$n.obj" "$tmp/disk_$n.dirs" x"$BETA_FACTOR" \
+            || failed=1
+    done
+fi
 
 core_get() { # core_get NAME COLUMN(3 wall ms, 4 RSS MB)
     [ -f "$tmp/core.summary" ] || { echo NA; return; }
@@ -337,9 +420,16 @@ echo "== summary ($(nproc) cores, load average now $(cut -d' ' -f1-3 /proc/loada
     "bench took $(($(date +%s) - started)) s)"
 printf '%-44s %14s %12s  %s\n' target measured limit verdict
 row() { printf '%-44s %14s %12s  %s\n' "$1" "$2" "$3" "$4"; }
-row "CLI 100k vertices, wall (ms)" "$w100k" "<= 1000" "$(verdict "$w100k" 1000)"
-row "CLI 1M vertices, wall (ms)" "$w1m" "<= 15000" "$(verdict "$w1m" 15000)"
-row "CLI 1M vertices, peak RSS (MB)" "$r1m" "<= 3000" "$(verdict "$r1m" 3000)"
+row "CLI 100k vertices, wall (ms)" "$w100k" "<= 350" "$(verdict "$w100k" 350)"
+row "CLI 1M vertices, wall (ms)" "$w1m" "<= 5000" "$(verdict "$w1m" 5000)"
+row "CLI 1M vertices, peak RSS (MB)" "$r1m" "<= 1500" "$(verdict "$r1m" 1500)"
+for n in disk_10000 disk_100000 disk_1000000 disk_4000000; do
+    [ -f "$tmp/compare.summary" ] || break
+    # shellcheck disable=SC2046 # four fields, split on purpose
+    set -- $(awk -v n="$n" '$1 == n' "$tmp/compare.summary") NA NA NA NA
+    [ "$1" = "$n" ] || continue
+    row "CGAL / CLI wall, $n (ratio)" "$(calc "$4 / $2")" ">= 10" "$(verdict_ge "$(calc "$4 / $2")" 10)"
+done
 if [ -n "$http_note" ]; then
     row "HTTP (all)" "-" "-" "SKIP: $http_note"
 else

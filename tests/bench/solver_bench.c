@@ -10,8 +10,9 @@
  * choice), or "max" for a β above κ β_max everywhere (every vertex clamped:
  * the most anisotropic matrix). PATHS: letters k (KLU), u (UMFPACK), a (AMG),
  * s (sweep); default "kuas" (KLU skipped above 200k unknowns).
- * Prints one line per run: path, workers, ms of the run's stages, Krylov
- * iterations, residual, max |Δuv| against UMFPACK.
+ * Prints one line per run: path, workers, wall ms of the plan and of the
+ * run's stages, the run's CPU ms (all threads), Krylov iterations, residual,
+ * max |Δuv| against UMFPACK.
  */
 #include "api/exec_pthreads.h"
 #include "api/mesh_io.h"
@@ -29,6 +30,15 @@ static double now_ms(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+/* CPU time of the process (all threads): the load-independent figure on a
+ * shared machine. */
+static double cpu_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
@@ -51,17 +61,17 @@ static int run_path(const struct ap_mesh *m, struct ap_options o, const char *la
         fprintf(stderr, "%s: plan: %s\n", label, err.detail);
         return 1;
     }
-    double t1 = now_ms();
+    double t1 = now_ms(), c1 = cpu_ms();
     if (ap_plan_run(plan, o.beta, &res, &err) != AP_OK) {
         fprintf(stderr, "%s: run: %s\n", label, err.detail);
         ap_plan_free(plan);
         return 1;
     }
-    double t2 = now_ms();
-    printf("%-8s workers %d  plan %8.1f  weights %7.1f  solve %8.1f  rest %7.1f  iters %3d  "
-           "residual %.2e  max|duv| %s%.2e  [%s]\n",
+    double t2 = now_ms(), c2 = cpu_ms();
+    printf("%-8s workers %d  plan %8.1f  weights %7.1f  solve %8.1f  rest %7.1f  run cpu %8.1f  "
+           "iters %3d  residual %.2e  max|duv| %s%.2e  [%s]\n",
            label, o.exec ? o.exec->workers : 1, t1 - t0, res.ms.weights, res.ms.solve,
-           (t2 - t1) - res.ms.weights - res.ms.solve, res.solver_iterations, res.residual,
+           (t2 - t1) - res.ms.weights - res.ms.solve, c2 - c1, res.solver_iterations, res.residual,
            ref ? "" : "(ref) ", ref ? max_diff(ref, res.uv, m->nv) : 0.0, res.solver_name);
     fflush(stdout);
     if (uv_out) {
@@ -81,7 +91,7 @@ static int sweep(const struct ap_mesh *m, struct ap_options o, double b)
     struct ap_plan *plan = NULL;
     struct ap_result res;
     struct ap_error err;
-    double t0 = now_ms(), worst = 0.0;
+    double t0 = now_ms(), c0 = cpu_ms(), worst = 0.0;
     double **uvs = calloc((size_t)n, sizeof *uvs);
     if (ap_plan_create(m, &o, &plan, &err) != AP_OK)
         return 1;
@@ -95,7 +105,7 @@ static int sweep(const struct ap_mesh *m, struct ap_options o, double b)
         ap_result_free(&res);
     }
     ap_plan_free(plan);
-    double t1 = now_ms();
+    double t1 = now_ms(), c1 = cpu_ms();
     for (int k = 0; k < n; k++) {
         o.beta = f[k] * b;
         if (ap_parameterize(m, &o, &res, &err) != AP_OK)
@@ -104,10 +114,11 @@ static int sweep(const struct ap_mesh *m, struct ap_options o, double b)
         ap_result_free(&res);
         free(uvs[k]);
     }
-    double t2 = now_ms();
-    printf("\n  %d values: one plan %.1f ms, %d separate %.1f ms (ratio %.2f), "
-           "max|duv| plan vs separate %.2e\n",
-           n, t1 - t0, n, t2 - t1, (t1 - t0) / (t2 - t1), worst);
+    double t2 = now_ms(), c2 = cpu_ms();
+    printf("\n  %d values: one plan %.1f ms (cpu %.1f), %d separate %.1f ms (cpu %.1f); "
+           "ratio %.2f (cpu %.2f), max|duv| plan vs separate %.2e\n",
+           n, t1 - t0, c1 - c0, n, t2 - t1, c2 - c1, (t1 - t0) / (t2 - t1), (c1 - c0) / (c2 - c1),
+           worst);
     free(uvs);
     return 0;
 }
