@@ -299,61 +299,100 @@ static int interpolate_row(const struct ap_csr *A, const double *inv_diag,
     return truncate_row(c, w, m);
 }
 
+/* Interpolation in chunks of fine rows: each chunk has its own scratch row
+ * and writes row i into the fixed slots i * MAX_INTERP.. of P (compacted
+ * afterwards), so chunks share nothing. */
+struct interp_job {
+    const struct ap_csr *A;
+    const double *inv_diag;
+    const unsigned char *strong, *cf;
+    const int *cidx;
+    struct ap_csr *P;
+    int *len; /* n: entries of row i */
+    int chunks, maxrow;
+    bool *failed;
+};
+
+static void interp_chunk(void *arg, int c)
+{
+    struct interp_job *job = arg;
+    int n = job->A->rows, i0 = (int)((long long)n * c / job->chunks);
+    int i1 = (int)((long long)n * (c + 1) / job->chunks);
+    size_t cap = (size_t)job->maxrow * (size_t)job->maxrow + 1;
+    struct expanded e = {malloc((size_t)n * sizeof(int)), malloc(cap * sizeof(int)),
+                         malloc(cap * sizeof(double)), malloc(cap), 0};
+    int *cols = malloc(cap * sizeof *cols);
+    double *w = malloc(cap * sizeof *w);
+
+    job->failed[c] = !e.pos || !e.col || !e.val || !e.interp || !cols || !w;
+    if (!job->failed[c]) {
+        for (int i = 0; i < n; i++)
+            e.pos[i] = -1;
+        for (int i = i0; i < i1; i++) {
+            size_t at = (size_t)i * MAX_INTERP;
+            if (job->cf[i] == COARSE) {
+                job->P->j[at] = job->cidx[i];
+                job->P->x[at] = 1.0;
+                job->len[i] = 1;
+                continue;
+            }
+            int m = interpolate_row(job->A, job->inv_diag, job->strong, job->cf, job->cidx, i, &e,
+                                    cols, w);
+            memcpy(job->P->j + at, cols, (size_t)m * sizeof *cols);
+            memcpy(job->P->x + at, w, (size_t)m * sizeof *w);
+            job->len[i] = m;
+        }
+    }
+    free(e.pos);
+    free(e.col);
+    free(e.val);
+    free(e.interp);
+    free(cols);
+    free(w);
+}
+
 static int build_prolongation(const struct ap_csr *A, const double *inv_diag,
                               const unsigned char *strong, const unsigned char *cf, int nc,
-                              struct ap_csr *P)
+                              const struct ap_exec *ex, struct ap_csr *P)
 {
-    int n = A->rows, maxrow = 0;
-    int *cidx = malloc((size_t)n * sizeof *cidx);
-    int *c = NULL;
-    double *w = NULL;
-    struct expanded e = {malloc((size_t)n * sizeof(int)), NULL, NULL, NULL, 0};
-    int st = -1;
+    int n = A->rows, rc = -1;
+    struct interp_job job = {A, inv_diag, strong, cf, NULL, P, NULL, 1, 0, NULL};
+    int *cidx = malloc(((size_t)n + 1) * sizeof *cidx);
 
-    for (int i = 0; i < n; i++)
-        if (A->p[i + 1] - A->p[i] > maxrow)
-            maxrow = A->p[i + 1] - A->p[i];
-    size_t cap = (size_t)maxrow * (size_t)maxrow + 1;
+    job.chunks = n < 20000 ? 1 : ap_exec_workers(ex);
+    job.len = malloc(((size_t)n + 1) * sizeof *job.len);
+    job.failed = calloc((size_t)job.chunks, sizeof *job.failed);
     P->rows = n;
     P->cols = nc;
     P->p = malloc(((size_t)n + 1) * sizeof *P->p);
     P->j = malloc(((size_t)n * MAX_INTERP + 1) * sizeof *P->j);
     P->x = malloc(((size_t)n * MAX_INTERP + 1) * sizeof *P->x);
-    c = malloc(cap * sizeof *c);
-    w = malloc(cap * sizeof *w);
-    e.col = malloc(cap * sizeof *e.col);
-    e.val = malloc(cap * sizeof *e.val);
-    e.interp = malloc(cap);
-    if (!cidx || !P->p || !P->j || !P->x || !c || !w || !e.pos || !e.col || !e.val || !e.interp)
+    if (!cidx || !job.len || !job.failed || !P->p || !P->j || !P->x)
         goto free_scratch;
     for (int i = 0, k = 0; i < n; i++) {
         cidx[i] = cf[i] == COARSE ? k++ : -1;
-        e.pos[i] = -1;
+        if (A->p[i + 1] - A->p[i] > job.maxrow)
+            job.maxrow = A->p[i + 1] - A->p[i];
     }
+    job.cidx = cidx;
+    ap_exec_for(ex, job.chunks, interp_chunk, &job);
+    for (int c = 0; c < job.chunks; c++)
+        if (job.failed[c])
+            goto free_scratch;
     int nz = 0;
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < n; i++) { /* compact the fixed slots, in place, forward */
         P->p[i] = nz;
-        if (cf[i] == COARSE) {
-            P->j[nz] = cidx[i];
-            P->x[nz++] = 1.0;
-            continue;
-        }
-        int m = interpolate_row(A, inv_diag, strong, cf, cidx, i, &e, c, w);
-        memcpy(P->j + nz, c, (size_t)m * sizeof *c);
-        memcpy(P->x + nz, w, (size_t)m * sizeof *w);
-        nz += m;
+        memmove(P->j + nz, P->j + (size_t)i * MAX_INTERP, (size_t)job.len[i] * sizeof *P->j);
+        memmove(P->x + nz, P->x + (size_t)i * MAX_INTERP, (size_t)job.len[i] * sizeof *P->x);
+        nz += job.len[i];
     }
     P->p[n] = nz;
-    st = 0;
+    rc = 0;
 free_scratch:
     free(cidx);
-    free(c);
-    free(w);
-    free(e.pos);
-    free(e.col);
-    free(e.val);
-    free(e.interp);
-    return st;
+    free(job.len);
+    free(job.failed);
+    return rc;
 }
 
 /* ---------------------------------------------------------------- Galerkin */
@@ -593,7 +632,7 @@ static int coarsen_level(struct ap_amg *h, int l, const struct ap_exec *ex)
         rc = 1;
         goto free_scratch;
     }
-    if (build_prolongation(A, L->inv_diag, strong, cf, nc, &L->P) != 0 ||
+    if (build_prolongation(A, L->inv_diag, strong, cf, nc, ex, &L->P) != 0 ||
         transpose(&L->P, &L->R) != 0 || galerkin(&L->R, A, &L->P, ex, &C->A) != 0)
         goto free_scratch;
     rc = 0;
