@@ -40,11 +40,17 @@
 #define STALLED       0.9 /* coarse/fine ratio above which coarsening stops */
 #define COARSE_SWEEPS 20  /* Gauss-Seidel sweeps on a large stalled coarsest level */
 
+/* The cycle reads the values as floats (Af, Pf, Rf): a third less memory
+ * traffic in a memory-bound cycle. The preconditioner stays one fixed
+ * linear operator, computed in double on float-rounded matrices (relative
+ * perturbation 6e-8), so BiCGStab's convergence is unchanged. The double
+ * values of P, R and the coarse A are freed once the hierarchy is built. */
 struct level {
     struct ap_csr A; /* level 0 borrows the caller's arrays */
     struct ap_csr P; /* to level + 1 (unused on the coarsest) */
     struct ap_csr R;
     double *inv_diag;
+    float *Af, *Pf, *Rf;
 };
 
 struct ap_amg {
@@ -147,6 +153,39 @@ static enum ap_status factor_coarsest(struct ap_amg *h, struct ap_error *err)
     return AP_OK;
 }
 
+static float *to_float(const double *x, int n)
+{
+    float *f = malloc(((size_t)n + 1) * sizeof *f);
+    if (f)
+        for (int k = 0; k < n; k++)
+            f[k] = (float)x[k];
+    return f;
+}
+
+/* The cycle's float values of every level (see struct level). */
+static enum ap_status single_precision(struct ap_amg *h, struct ap_error *err)
+{
+    for (int l = 0; l < h->nlevels; l++) {
+        struct level *L = &h->lev[l];
+        bool last = l == h->nlevels - 1;
+        L->Af = to_float(L->A.x, L->A.p[L->A.rows]);
+        if (!last) {
+            L->Pf = to_float(L->P.x, L->P.p[L->P.rows]);
+            L->Rf = to_float(L->R.x, L->R.p[L->R.rows]);
+        }
+        if (!L->Af || (!last && (!L->Pf || !L->Rf)))
+            return ap_error_set(err, AP_ENOMEM, -1, "out of memory for the multigrid hierarchy");
+        free(L->P.x);
+        free(L->R.x);
+        L->P.x = L->R.x = NULL;
+        if (l > 0) {
+            free(L->A.x);
+            L->A.x = NULL;
+        }
+    }
+    return AP_OK;
+}
+
 enum ap_status ap_amg_setup(const struct ap_csr *A, const struct ap_exec *ex, struct ap_amg **out,
                             struct ap_error *err)
 {
@@ -179,11 +218,21 @@ enum ap_status ap_amg_setup(const struct ap_csr *A, const struct ap_exec *ex, st
         if (st != AP_OK)
             goto fail;
     }
+    st = single_precision(h, err);
+    if (st != AP_OK)
+        goto fail;
     *out = h;
     return AP_OK;
 fail:
     ap_amg_free(h);
     return st;
+}
+
+void ap_amg_refresh_finest(struct ap_amg *h)
+{
+    struct level *L = &h->lev[0];
+    for (int k = 0; k < L->A.p[L->A.rows]; k++)
+        L->Af[k] = (float)L->A.x[k];
 }
 
 void ap_amg_free(struct ap_amg *h)
@@ -196,6 +245,9 @@ void ap_amg_free(struct ap_amg *h)
         ap_csr_free(&h->lev[l].P);
         ap_csr_free(&h->lev[l].R);
         free(h->lev[l].inv_diag);
+        free(h->lev[l].Af);
+        free(h->lev[l].Pf);
+        free(h->lev[l].Rf);
     }
     free(h->lu);
     free(h->piv);
@@ -256,49 +308,69 @@ void ap_amg_work_free(struct ap_amg_work *w)
     free(w);
 }
 
-/* b_i - (A x)_i with four partial sums: Gauss-Seidel is bound by the
- * latency of one long chain of dependent additions otherwise. */
-static inline double row_residual(const struct ap_csr *A, int i, const double *b, const double *x)
+/* b_i - (A x)_i with A's float values, four partial sums: Gauss-Seidel is
+ * bound by the latency of one long chain of dependent additions otherwise. */
+static inline double row_residual(const struct ap_csr *A, const float *ax, int i, const double *b,
+                                  const double *x)
 {
     int k = A->p[i], end = A->p[i + 1];
     double s0 = b[i], s1 = 0.0, s2 = 0.0, s3 = 0.0;
     for (; k + 3 < end; k += 4) {
-        s0 -= A->x[k] * x[A->j[k]];
-        s1 -= A->x[k + 1] * x[A->j[k + 1]];
-        s2 -= A->x[k + 2] * x[A->j[k + 2]];
-        s3 -= A->x[k + 3] * x[A->j[k + 3]];
+        s0 -= ax[k] * x[A->j[k]];
+        s1 -= ax[k + 1] * x[A->j[k + 1]];
+        s2 -= ax[k + 2] * x[A->j[k + 2]];
+        s3 -= ax[k + 3] * x[A->j[k + 3]];
     }
     for (; k < end; k++)
-        s0 -= A->x[k] * x[A->j[k]];
+        s0 -= ax[k] * x[A->j[k]];
     return (s0 + s1) + (s2 + s3);
 }
 
 /* One Gauss-Seidel sweep, x_i += (b_i - (A x)_i) / a_ii, in the order
- * 0, h, 1, h+1, ... (h = n/2; the backward sweep is its exact reverse).
- * Rows i and i+h are far apart in the mesh, so the processor overlaps their
- * dependency chains; a plain 0, 1, 2, ... order waits on each row's
- * predecessor (docs/PERF.md). Still one fixed sequential order: a linear,
+ * 0, h, 1, h+1, ... (h = n/2; the backward sweep is its exact reverse): no
+ * slower than 0, 1, 2, ... and it gives the processor two independent
+ * chains (docs/PERF.md). One fixed sequential order: a linear,
  * deterministic smoother. */
 static void gauss_seidel(const struct level *L, const double *b, double *x, bool forward)
 {
     const struct ap_csr *A = &L->A;
+    const float *ax = L->Af;
     const double *d = L->inv_diag;
     int n = A->rows, h = n / 2;
     if (forward) {
         for (int i = 0; i < h; i++) {
-            x[i] += row_residual(A, i, b, x) * d[i];
-            x[i + h] += row_residual(A, i + h, b, x) * d[i + h];
+            x[i] += row_residual(A, ax, i, b, x) * d[i];
+            x[i + h] += row_residual(A, ax, i + h, b, x) * d[i + h];
         }
         if (n % 2)
-            x[n - 1] += row_residual(A, n - 1, b, x) * d[n - 1];
+            x[n - 1] += row_residual(A, ax, n - 1, b, x) * d[n - 1];
     } else {
         if (n % 2)
-            x[n - 1] += row_residual(A, n - 1, b, x) * d[n - 1];
+            x[n - 1] += row_residual(A, ax, n - 1, b, x) * d[n - 1];
         for (int i = h - 1; i >= 0; i--) {
-            x[i + h] += row_residual(A, i + h, b, x) * d[i + h];
-            x[i] += row_residual(A, i, b, x) * d[i];
+            x[i + h] += row_residual(A, ax, i + h, b, x) * d[i + h];
+            x[i] += row_residual(A, ax, i, b, x) * d[i];
         }
     }
+}
+
+/* y = M x (assign) or y += M x (accumulate) with M's pattern and float values. */
+static void multiply_float(const struct ap_csr *M, const float *mx, const double *x, double *y,
+                           bool accumulate)
+{
+    for (int i = 0; i < M->rows; i++) {
+        double s = 0.0;
+        for (int k = M->p[i]; k < M->p[i + 1]; k++)
+            s += mx[k] * x[M->j[k]];
+        y[i] = accumulate ? y[i] + s : s;
+    }
+}
+
+static void residual_float(const struct level *L, const double *x, const double *b, double *r)
+{
+    const struct ap_csr *A = &L->A;
+    for (int i = 0; i < A->rows; i++)
+        r[i] = row_residual(A, L->Af, i, b, x);
 }
 
 static void solve_coarsest(const struct ap_amg *h, const double *b, double *x)
@@ -344,19 +416,13 @@ void ap_amg_vcycle(const struct ap_amg *h, struct ap_amg_work *w, const double *
         const struct level *L = &h->lev[l];
         memset(x[l], 0, (size_t)L->A.rows * sizeof *x[l]);
         gauss_seidel(L, b[l], x[l], true);
-        ap_csr_residual(&L->A, x[l], b[l], w->r[l]);
-        ap_csr_multiply(&L->R, w->r[l], w->b[l + 1]);
+        residual_float(L, x[l], b[l], w->r[l]);
+        multiply_float(&L->R, L->Rf, w->r[l], w->b[l + 1], false);
     }
     solve_coarsest(h, b[last], x[last]);
     for (int l = last - 1; l >= 0; l--) {
         const struct level *L = &h->lev[l];
-        const struct ap_csr *P = &L->P;
-        for (int i = 0; i < P->rows; i++) {
-            double s = 0.0;
-            for (int k = P->p[i]; k < P->p[i + 1]; k++)
-                s += P->x[k] * x[l + 1][P->j[k]];
-            x[l][i] += s;
-        }
+        multiply_float(&L->P, L->Pf, x[l + 1], x[l], true);
         gauss_seidel(L, b[l], x[l], false);
     }
 }

@@ -26,6 +26,11 @@ enum ap_status ap_amg_setup(const struct ap_csr *A, const struct ap_exec *ex, st
                             struct ap_error *err);
 void ap_amg_free(struct ap_amg *h); /* NULL-safe */
 
+/* The borrowed finest matrix got new values (same pattern): the cycle's
+ * copy of them is refreshed; the coarse levels stay those of the old
+ * values (still a preconditioner, a less exact one). */
+void ap_amg_refresh_finest(struct ap_amg *h);
+
 int ap_amg_levels(const struct ap_amg *h);
 /* Rows and entries of level l's matrix. */
 void ap_amg_level_size(const struct ap_amg *h, int l, int *rows, long *entries);

@@ -9,7 +9,7 @@
 #include "exec.h"
 
 #define STRONG_THRESHOLD 0.25 /* θ */
-#define MAX_INTERP       4    /* interpolation entries kept per fine row */
+#define MAX_INTERP       3    /* interpolation entries kept per fine row */
 #define MAX_CHUNKS       16   /* row chunks of a parallel step, at most */
 
 enum { UNDECIDED = 0, COARSE = 1, FINE = 2 };

@@ -287,6 +287,8 @@ static enum ap_status start_result(const struct ap_plan *p, double beta, struct 
 
 /* The four measurements of a solved result are independent (each reads the
  * UVs and writes its own part of the result): tasks on the executor. */
+#define MEASURE_SPLIT_VERTICES 20000
+
 struct measure_job {
     const struct ap_plan *p;
     struct ap_result *res;
@@ -333,7 +335,9 @@ static enum ap_status measure_result(const struct ap_plan *p, struct ap_result *
     memset(&job, 0, sizeof job);
     job.p = p;
     job.res = res;
-    ap_exec_for(p->o.exec, 4, measure_task, &job);
+    /* Below MEASURE_SPLIT_VERTICES a thread costs more than the work. */
+    bool split = p->m->nv >= MEASURE_SPLIT_VERTICES;
+    ap_exec_for(split ? p->o.exec : NULL, 4, measure_task, &job);
     for (int i = 0; i < 4; i++) {
         if (job.st[i] != AP_OK) {
             if (err)

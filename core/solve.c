@@ -421,6 +421,7 @@ static enum ap_status solve_amg(struct ap_solver *s, bool warm, const struct ap_
 {
     enum ap_status st;
     if (warm && s->amg) {
+        ap_amg_refresh_finest(s->amg);
         st = run_coordinates(s, s->amg, true, ex, iterations, converged, err);
         if (st != AP_OK || *converged) {
             if (st == AP_OK && *iterations > REUSE_SLOWDOWN * s->amg_fresh_iterations + 1) {

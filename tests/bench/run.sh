@@ -238,6 +238,21 @@ done
 
 [ -n "$solver" ] && echo "   solver: $solver"
 
+if [ -n "$BEFORE" ]; then
+    echo
+    echo "== before ($BEFORE_REF): the same runs, interleaved with the ones above (medians, ms)"
+    printf '%-16s %9s %9s %8s %8s %8s %8s %8s %9s %7s\n' mesh wall cpu read+wr validate \
+        weights solve remesh total peakMB
+    for name in $mesh_list; do
+        f="$tmp/$name.before.runs"
+        [ -f "$f" ] || continue
+        printf '%-16s %9.1f %9.1f %8.1f %8.1f %8.1f %8.1f %8.1f %9.1f %7.0f\n' "$name" \
+            "$(col 1 "$f")" "$(col 8 "$f")" "$(awk '{ print $1 - $7 }' "$f" | median)" \
+            "$(col 3 "$f")" "$(col 4 "$f")" "$(col 5 "$f")" "$(col 6 "$f")" "$(col 7 "$f")" \
+            "$(awk '{ print $2 * 1024 / 1e6 }' "$f" | median)"
+    done
+fi
+
 echo
 echo "== current vs before ($BEFORE_REF) vs CGAL 5.5 MVC onto the square (same meshes, same run)"
 echo "   wall ms: medians (CGAL: one run, its own read + parameterize; no grid, no JSON);"

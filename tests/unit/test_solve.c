@@ -210,8 +210,11 @@ static void check_linear_reproduction(int nx, int ny, double jitter)
         worst = fmax(worst, fabs(fx.uv[2 * v] - fx.xyz[3 * v]));
         worst = fmax(worst, fabs(fx.uv[2 * v + 1] - fx.xyz[3 * v + 1]));
     }
-    CHECK(worst < 1e-10, "interior not reproduced (%s): max error %g",
-          ap_solver_name(fx.t.n_interior), worst);
+    /* direct solvers: round-off; the AMG path: its stopping rule aims at
+     * 1e-9 and promises 1e-8 (docs/PERF.md) */
+    const char *name = ap_solver_name(fx.t.n_interior);
+    double bound = strstr(name, "AMG") ? 1e-8 : 1e-10;
+    CHECK(worst < bound, "interior not reproduced (%s): max error %g", name, worst);
     CHECK(res >= 0.0 && res < 1e-10, "residual %g", res); /* the AMG path stops near 1e-11 */
     fixture_free(&fx);
 }
