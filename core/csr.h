@@ -1,8 +1,10 @@
 /*
  * csr.h -- a sparse matrix in compressed rows, the form the solvers share.
  *
- * Row r holds the columns j[p[r] .. p[r+1]-1], ascending, no duplicates, with
- * the values x[..]. int indices: a 4M-vertex mesh has about 28M entries.
+ * Row r holds the columns j[p[r] .. p[r+1]-1], no duplicates, with the values
+ * x[..]; ascending for the system and the AMG's coarse matrices (UMFPACK and
+ * KLU need it), in any order for the AMG's transfer operators. int indices:
+ * a 4M-vertex mesh has about 28M entries.
  */
 #ifndef AP_CSR_H
 #define AP_CSR_H
