@@ -4,6 +4,7 @@
  * the front ends' parameter table uses too.
  */
 #include "core/ap.h"
+#include "core/options.h"
 
 #include <limits.h>
 #include <math.h>
@@ -31,8 +32,16 @@ static enum ap_status check_grid(const struct ap_options *o, struct ap_error *er
     return AP_OK;
 }
 
-static enum ap_status check_directions(const struct ap_mesh *m, const double *h,
-                                       struct ap_error *err)
+enum ap_status ap_beta_check(double beta, struct ap_error *err)
+{
+    if (!isfinite(beta) || beta < AP_BETA_MIN)
+        return ap_error_set(err, AP_EINVAL, -1, "beta: must be a finite number >= %g, got %g",
+                            AP_BETA_MIN, beta);
+    return AP_OK;
+}
+
+enum ap_status ap_directions_check(const struct ap_mesh *m, const double *h,
+                                   struct ap_error *err)
 {
     for (int f = 0; h && f < m->nf; f++) {
         const double *v = h + 3 * (size_t)f;
@@ -50,12 +59,13 @@ enum ap_status ap_options_check(const struct ap_mesh *m, const struct ap_options
         return ap_error_set(err, AP_EINVAL, -1, "no %s", !m ? "mesh" : "options");
     if ((int)o->scheme < 0 || o->scheme >= AP_SCHEME_COUNT)
         return ap_error_set(err, AP_EINVAL, -1, "scheme: unknown scheme %d", (int)o->scheme);
-    if (!isfinite(o->beta) || o->beta < AP_BETA_MIN)
-        return ap_error_set(err, AP_EINVAL, -1, "beta: must be a finite number >= %g, got %g",
-                            AP_BETA_MIN, o->beta);
+    if (ap_beta_check(o->beta, err) != AP_OK)
+        return AP_EINVAL;
+    if ((int)o->solver < 0 || o->solver >= AP_SOLVER_CHOICE_COUNT)
+        return ap_error_set(err, AP_EINVAL, -1, "solver: unknown solver %d", (int)o->solver);
     if (!(o->clamp_factor > AP_CLAMP_FACTOR_MIN && o->clamp_factor <= AP_CLAMP_FACTOR_MAX))
         return ap_error_set(err, AP_EINVAL, -1, "clamp_factor: must be in (%g, %g], got %g",
                             AP_CLAMP_FACTOR_MIN, AP_CLAMP_FACTOR_MAX, o->clamp_factor);
     enum ap_status st = check_grid(o, err);
-    return st != AP_OK ? st : check_directions(m, o->directions, err);
+    return st != AP_OK ? st : ap_directions_check(m, o->directions, err);
 }
