@@ -104,14 +104,15 @@ static enum ap_status measure_grid(struct api_solution *s, struct ap_error *core
     return st;
 }
 
-bool api_solve(struct api_request *r, const struct api_limits *lim, struct api_solution *s,
-               struct api_error *err)
+bool api_solve(struct api_request *r, const struct api_limits *lim, const struct ap_exec *exec,
+               struct api_solution *s, struct api_error *err)
 {
     struct ap_error core;
     memset(s, 0, sizeof *s);
     if (!api_request_finish(r, lim, err) || !api_field_prepare(r, &s->field, err))
         return false;
     s->mesh = api_mesh_view(&r->mesh);
+    r->opts.exec = exec;
     double t0 = now_seconds();
     s->ran = true;
     enum ap_status st = ap_parameterize(&s->mesh, &r->opts, &s->res, &core);
@@ -161,7 +162,7 @@ static bool run_steps(struct api_job *j, struct api_request *r, struct api_solut
         a->vertices = r->mesh.nv;
     if (!ok || !api_output_check(j->format, r, err))
         return false;
-    ok = api_solve(r, &j->limits, s, err);
+    ok = api_solve(r, &j->limits, j->exec, s, err);
     a->solved = s->ran;
     a->solve_seconds = s->solve_seconds;
     if (!ok)

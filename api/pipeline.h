@@ -15,6 +15,7 @@
 #include "api/field_stage.h"
 #include "api/part.h"
 #include "api/request.h"
+#include "core/exec.h"
 #include "core/approx.h"
 
 /* What a request body is, from its Content-Type. */
@@ -45,10 +46,11 @@ bool api_request_from_body(struct api_request *r, enum api_body_kind kind, char 
                            struct api_part *parts, const struct api_part *query,
                            struct api_error *err);
 
-/* api_request_finish(), then the core. On success s owns the result
+/* api_request_finish(), the field stage, then the core, with exec (NULL:
+ * serial) for the core's parallel steps. On success s owns the result
  * (api_solution_free); on failure s holds nothing to free. */
-bool api_solve(struct api_request *r, const struct api_limits *lim, struct api_solution *s,
-               struct api_error *err);
+bool api_solve(struct api_request *r, const struct api_limits *lim, const struct ap_exec *exec,
+               struct api_solution *s, struct api_error *err);
 void api_solution_free(struct api_solution *s);
 
 /* Everything the daemon's worker does with one request, bytes to bytes. */
@@ -60,7 +62,8 @@ struct api_job {
     struct api_part *query; /* owned query parameters */
     int format;             /* api_output_negotiate()'s choice */
     struct api_limits limits;
-    const char *instance; /* request path, for problem documents */
+    const struct ap_exec *exec; /* for the core's parallel steps, or NULL */
+    const char *instance;       /* request path, for problem documents */
 };
 
 struct api_answer {

@@ -17,6 +17,8 @@
 #include "api/pipeline.h"
 #include "cli/args.h"
 #include "cli/file_io.h"
+#include "api/exec_pthreads.h"
+#include "platform/blas_threads.h"
 #include "platform/process_tuning.h"
 
 static int fail_input(const struct api_error *err)
@@ -78,13 +80,16 @@ int main(int argc, char **argv)
     struct api_solution sol;
     struct api_error err;
     const char *mesh = NULL;
+    struct api_exec_pthreads exec;
 
     platform_tune_memory(argv);
+    platform_blas_single_thread(); /* the solver's threads are the executor's (core/exec.h) */
+    api_exec_pthreads_init(&exec, 0);
     memset(&sol, 0, sizeof sol);
     api_request_init(&req);
     int rc = cli_parse_args(argc, argv, &req, &mesh);
     if (rc < 0) {
-        bool ok = read_inputs(&req, mesh, &err) && api_solve(&req, NULL, &sol, &err) &&
+        bool ok = read_inputs(&req, mesh, &err) && api_solve(&req, NULL, &exec.exec, &sol, &err) &&
                   write_outputs(&req, &sol, &err);
         rc = ok ? 0 : fail_input(&err);
     }

@@ -9,6 +9,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "api/exec_pthreads.h"
 #include "server/config.h"
 #include "server/job.h"
 #include "server/metrics.h"
@@ -25,6 +26,9 @@ struct srv_server {
     atomic_int solves_in_flight; /* of which POST /v1/parameterize */
     atomic_bool draining;
     char *openapi; /* the OpenAPI document (server/openapi.h), owned */
+    /* Threads for one solve's parallel steps: the CPUs not already taken by
+     * the other workers (max(1, CPUs / workers)). */
+    struct api_exec_pthreads exec;
     size_t openapi_len;
 };
 

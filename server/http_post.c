@@ -241,6 +241,7 @@ static struct srv_job *make_job(struct request *rq)
     j->in.limits.max_vertices = s->cfg.max_vertices;
     j->in.limits.max_grid_rows = s->cfg.max_grid[0];
     j->in.limits.max_grid_cols = s->cfg.max_grid[1];
+    j->in.exec = &s->exec.exec;
     j->in.instance = j->instance;
     return j;
 }

@@ -109,6 +109,9 @@ int main(int argc, char **argv)
     }
 
     bool blas1 = platform_blas_single_thread();
+    long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+    int per_solve = cpus > s.cfg.workers ? (int)(cpus / s.cfg.workers) : 1;
+    api_exec_pthreads_init(&s.exec, per_solve);
     s.openapi = srv_openapi_build(&s.openapi_len);
     if (!s.openapi) {
         fprintf(stderr, "anisoparamd: cannot build the OpenAPI document\n");
@@ -129,8 +132,9 @@ int main(int argc, char **argv)
         return 1;
     }
     char msg[160];
-    snprintf(msg, sizeof msg, "%d workers, queue %d, %d HTTP threads, max body %zu bytes; %s",
-             s.cfg.workers, s.cfg.queue, s.cfg.http_threads, s.cfg.max_body,
+    snprintf(msg, sizeof msg,
+             "%d workers (%d threads each), queue %d, %d HTTP threads, max body %zu bytes; %s",
+             s.cfg.workers, per_solve, s.cfg.queue, s.cfg.http_threads, s.cfg.max_body,
              blas1 ? "OpenBLAS set to one thread per solve" : "no OpenBLAS found");
     srv_log_event(msg);
     /* The one line scripts and tests wait for; plain in both log formats. */

@@ -87,7 +87,7 @@ static void test_every_row_renders(void)
     struct api_error e;
     api_request_init(&r);
     CHECK(api_request_from_json(&r, body, strlen(body), &e), "%s", e.detail);
-    CHECK(api_solve(&r, NULL, &s, &e), "%s", e.detail);
+    CHECK(api_solve(&r, NULL, NULL, &s, &e), "%s", e.detail);
     for (int f = 0; f < api_output_format_count; f++) {
         struct api_buf b;
         api_buf_init(&b);
