@@ -87,6 +87,9 @@ static const struct entry api_table[API_CODE_COUNT] = {
     /* The CLI's own: never sent over HTTP (the daemon reads and writes no files). */
     [API_CODE_FILE_UNREADABLE] = {500, "file_unreadable", "an input file cannot be read"},
     [API_CODE_FILE_UNWRITABLE] = {500, "file_unwritable", "an output file cannot be written"},
+    [API_CODE_MALFORMED_PLY] = {400, "malformed_ply", "the PLY mesh cannot be parsed"},
+    [API_CODE_MALFORMED_ENCODING] = {400, "malformed_encoding",
+                                     "the compressed request body cannot be decoded"},
 };
 
 bool api_fail(struct api_error *err, enum api_code code, const char *fmt, ...)
@@ -101,6 +104,11 @@ bool api_fail(struct api_error *err, enum api_code code, const char *fmt, ...)
         va_end(ap);
     }
     return false;
+}
+
+bool api_fail_nomem(struct api_error *err, const char *what)
+{
+    return api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory %s", what);
 }
 
 bool api_fail_core(struct api_error *err, const struct ap_error *core)

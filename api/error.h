@@ -38,6 +38,8 @@ enum api_code {
     API_CODE_MALFORMED_JSON_MESH,  /* 400: valid JSON, but not a mesh */
     API_CODE_FILE_UNREADABLE,      /* CLI only: an input file cannot be read */
     API_CODE_FILE_UNWRITABLE,      /* CLI only: an output file cannot be written */
+    API_CODE_MALFORMED_PLY,        /* 400 (PLY header or data) */
+    API_CODE_MALFORMED_ENCODING,   /* 400: a gzip/deflate body that does not decode */
     API_CODE_COUNT
 };
 
@@ -54,6 +56,8 @@ bool api_fail(struct api_error *err, enum api_code code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
+/* API_CODE_OUT_OF_MEMORY with "out of memory <what>"; returns false. */
+bool api_fail_nomem(struct api_error *err, const char *what);
 /* Copies a core error into err; returns false. */
 bool api_fail_core(struct api_error *err, const struct ap_error *core);
 

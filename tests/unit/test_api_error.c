@@ -75,6 +75,8 @@ static void test_api_codes(void)
         {API_CODE_MALFORMED_JSON_MESH, 400, "malformed_json_mesh"},
         {API_CODE_FILE_UNREADABLE, 500, "file_unreadable"},
         {API_CODE_FILE_UNWRITABLE, 500, "file_unwritable"},
+        {API_CODE_MALFORMED_PLY, 400, "malformed_ply"},
+        {API_CODE_MALFORMED_ENCODING, 400, "malformed_encoding"},
     };
     for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
         struct api_error e;
@@ -155,6 +157,15 @@ static void test_problem_json(void)
     api_buf_free(&b);
 }
 
+static void test_nomem_is_503(void)
+{
+    struct api_error e;
+    CHECK(!api_fail_nomem(&e, "reading the PLY vertices"), "returns false");
+    CHECK(api_error_http_status(&e) == 503, "status %d", api_error_http_status(&e));
+    CHECK(strcmp(api_error_code(&e), "out_of_memory") == 0, "%s", api_error_code(&e));
+    CHECK(strstr(e.detail, "PLY vertices") != NULL, "detail says what: %s", e.detail);
+}
+
 int main(int argc, char **argv)
 {
     static const struct test_case cases[] = {
@@ -163,6 +174,7 @@ int main(int argc, char **argv)
         {"api codes: HTTP status and stable code of each", test_api_codes},
         {"every code string is distinct", test_codes_distinct},
         {"problem+json parses back with every field", test_problem_json},
+        {"api_fail_nomem is the core's 503 out_of_memory", test_nomem_is_503},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }
