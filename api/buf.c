@@ -82,6 +82,16 @@ void api_buf_append(struct api_buf *b, const char *s, size_t n)
     b->data[b->len] = '\0';
 }
 
+char *api_buf_extend(struct api_buf *b, size_t n)
+{
+    if (!reserve(b, n))
+        return NULL;
+    char *p = b->data + b->len;
+    b->len += n;
+    b->data[b->len] = '\0';
+    return p;
+}
+
 void api_buf_puts(struct api_buf *b, const char *s)
 {
     api_buf_append(b, s, strlen(s));
@@ -108,6 +118,20 @@ void api_buf_printf(struct api_buf *b, const char *fmt, ...)
     vsnprintf(b->data + b->len, (size_t)n + 1, fmt, ap);
     va_end(ap);
     b->len += (size_t)n;
+}
+
+void api_buf_int(struct api_buf *b, long long v)
+{
+    char tmp[24];
+    int n = 0;
+    unsigned long long u = v < 0 ? 0ull - (unsigned long long)v : (unsigned long long)v;
+    do {
+        tmp[sizeof tmp - 1 - n++] = (char)('0' + u % 10);
+        u /= 10;
+    } while (u);
+    if (v < 0)
+        tmp[sizeof tmp - 1 - n++] = '-';
+    api_buf_append(b, tmp + sizeof tmp - n, (size_t)n);
 }
 
 void api_buf_json_string(struct api_buf *out, const char *s)

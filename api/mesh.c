@@ -26,6 +26,8 @@ struct ap_mesh api_mesh_view(const struct api_mesh *m)
 
 enum api_mesh_format api_mesh_sniff(const char *text, size_t len)
 {
+    if (len >= 4 && memcmp(text, "ply", 3) == 0 && (text[3] == '\n' || text[3] == '\r'))
+        return API_FORMAT_PLY; /* the magic line must come first: binary data follows */
     size_t i = (size_t)(api_skip_bom(text, text + len) - text);
     for (;;) {
         while (i < len && (text[i] == ' ' || text[i] == '\t' || text[i] == '\r' || text[i] == '\n'))
@@ -60,6 +62,8 @@ bool api_mesh_read_any(const char *text, size_t len, struct api_mesh *out, struc
         return api_mesh_read_json(text, len, out, err);
     case API_FORMAT_OFF:
         return api_mesh_read_off(text, len, out, err);
+    case API_FORMAT_PLY:
+        return api_mesh_read_ply(text, len, out, err);
     default:
         return api_mesh_read_obj(text, len, out, err);
     }

@@ -1,6 +1,6 @@
 /*
- * mesh_io.h -- reading meshes (OBJ, OFF, JSON) and direction fields, and
- * writing OBJ outputs. Pure functions of bytes in memory.
+ * mesh_io.h -- reading meshes (OBJ, OFF, PLY, JSON) and direction fields,
+ * and writing OBJ and PLY outputs. Pure functions of bytes in memory.
  */
 #ifndef API_MESH_IO_H
 #define API_MESH_IO_H
@@ -21,9 +21,16 @@ struct api_mesh {
 void api_mesh_free(struct api_mesh *m); /* NULL-safe, idempotent */
 struct ap_mesh api_mesh_view(const struct api_mesh *m);
 
-enum api_mesh_format { API_FORMAT_UNKNOWN = 0, API_FORMAT_OBJ, API_FORMAT_OFF, API_FORMAT_JSON };
+enum api_mesh_format {
+    API_FORMAT_UNKNOWN = 0,
+    API_FORMAT_OBJ,
+    API_FORMAT_OFF,
+    API_FORMAT_JSON,
+    API_FORMAT_PLY
+};
 
-/* Recognises a mesh by content: JSON ('{' first), OFF ("OFF" header) or OBJ. */
+/* Recognises a mesh by content: PLY ("ply" as the first line), JSON ('{'
+ * first), OFF ("OFF" header) or OBJ. */
 enum api_mesh_format api_mesh_sniff(const char *text, size_t len);
 
 /* Every reader below: on success *out owns new arrays (api_mesh_free); on
@@ -38,6 +45,18 @@ enum api_mesh_format api_mesh_sniff(const char *text, size_t len);
  * out_of_memory. */
 bool api_mesh_read_obj(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
 bool api_mesh_read_off(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
+/* PLY 1.0, ascii, binary_little_endian or binary_big_endian: the "vertex"
+ * element's x, y, z (scalars of any type, in any order among other
+ * properties) and the "face" element's vertex_indices or vertex_index list
+ * (any integer count and index type), polygons fan-triangulated; all other
+ * properties and elements skipped; LF, CRLF or CR header lines. text may
+ * hold NUL bytes (binary data). Ids are passed on, clamped to int, for the
+ * core's range check. Errors are API_CODE_MALFORMED_PLY naming the line
+ * (header, ASCII data) or byte offset (binary data), the element, entry and
+ * property; a header whose counts cannot fit in the file is refused before
+ * anything is allocated for them; over INT_MAX/3 vertices is
+ * API_CODE_TOO_MANY_VERTICES; out of memory is the core's AP_ENOMEM. */
+bool api_mesh_read_ply(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
 /* {"vertices": [[x,y,z],...], "faces": [[a,b,c],...]} given as text. */
 bool api_mesh_read_json(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
 /* The same from a parsed cJSON object; field names it in errors ("mesh"
@@ -62,6 +81,13 @@ bool api_directions_from_cjson(const struct cJSON *arr, const char *field, int n
 
 /* The input mesh with its UVs: v lines, vt lines, f v/vt lines. */
 void api_obj_write_uv(const struct ap_mesh *m, const double *uv, struct api_buf *out);
+/* The input mesh with its UVs as PLY: vertex x y z u v (doubles), face
+ * "list uchar int vertex_indices" (0-based); binary little endian unless
+ * API_PLY_ASCII. Reads back with api_mesh_read_ply. On allocation failure
+ * out->failed is set. */
+enum api_ply_encoding { API_PLY_BINARY_LE = 0, API_PLY_ASCII };
+void api_ply_write_uv(const struct ap_mesh *m, const double *uv, enum api_ply_encoding enc,
+                      struct api_buf *out);
 /* The remeshed grid as an OBJ quad mesh (rows x cols vertices, quads). */
 void api_obj_write_grid(const struct ap_grid *g, struct api_buf *out);
 
