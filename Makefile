@@ -17,7 +17,7 @@ ALLCFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) $(SAN) -MMD -MP
 CPPFLAGS += -I. -I/usr/include/suitesparse
 
 CORE_LIBS   = -lcholmod -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm
-API_LIBS    = -lcjson -lcairo -lpthread
+API_LIBS    = -lcjson -lcairo -lz -lpthread
 SERVER_LIBS = -lmicrohttpd -lpthread
 TEST_LIBS   = -lcurl -lpthread -lquadmath -lexpat -lfontconfig
 

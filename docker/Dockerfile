@@ -26,6 +26,8 @@ FROM debian:12-slim
 # Runtime libraries only (Debian 12 package names):
 #   libmicrohttpd12                          HTTP server (pulls libgnutls30)
 #   libcjson1                                JSON
+#   zlib1g                                   gzip request/response bodies (api/gzip.c);
+#                                            already in debian:12-slim, listed to be explicit
 #   libumfpack5 libklu1 libbtf1 libamd2 libcolamd2 libsuitesparseconfig5
 #                                            sparse LU (UMFPACK pulls libcholmod3 & co.)
 #   libopenblas0-pthread                     BLAS/LAPACK behind UMFPACK (provides libblas.so.3)
@@ -35,7 +37,7 @@ FROM debian:12-slim
 # time (libjs-three is a build-stage package only), so nothing more here.
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-        libmicrohttpd12 libcjson1 \
+        libmicrohttpd12 libcjson1 zlib1g \
         libumfpack5 libklu1 libbtf1 libamd2 libcolamd2 libsuitesparseconfig5 \
         libopenblas0-pthread \
         busybox \

@@ -9,8 +9,9 @@ set -eu
 
 # libjs-three: three.js, embedded in the daemon at build time for the web
 # viewer (server/static_files.c); the runtime needs nothing of it. cairo draws
-# the pictures (api/picture*.c).
-BUILD_PKGS="build-essential pkg-config libsuitesparse-dev libopenblas-dev libmicrohttpd-dev libcjson-dev libcairo2-dev libjs-three"
+# the pictures (api/picture*.c). zlib: gzip request and response bodies
+# (api/gzip.c).
+BUILD_PKGS="build-essential pkg-config libsuitesparse-dev libopenblas-dev libmicrohttpd-dev libcjson-dev libcairo2-dev libjs-three zlib1g-dev"
 # chromium: the viewer's browser test (tests/scripts/browser.sh), which also
 # needs Node.js >= 20 and npm (playwright-core comes from npm, pinned);
 # libexpat1-dev reads the SVG pictures back in the tests.

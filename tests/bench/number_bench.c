@@ -14,7 +14,8 @@
  * machine disturbs far less than the wall clock. Build the same file
  * against another revision's library to compare revisions.
  */
-#include "api/request.h"
+#include "api/result_json.h"
+#include "tests/support/result_gen.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -114,47 +115,13 @@ static void fill(double *xs, int kind)
     }
 }
 
-static void synthetic_result(struct ap_result *r, int nv, int rows, int cols)
-{
-    memset(r, 0, sizeof *r);
-    size_t ns = (size_t)rows * (size_t)cols;
-    r->nv = nv;
-    r->nf = 2 * nv;
-    r->n_interior = nv - 4000;
-    r->n_boundary = 4000;
-    r->uv = malloc(sizeof(double) * 2 * (size_t)nv);
-    r->beta_max = malloc(sizeof(double) * (size_t)nv);
-    r->beta_eff = malloc(sizeof(double) * (size_t)nv);
-    r->grid.rows = rows;
-    r->grid.cols = cols;
-    r->grid.points = malloc(sizeof(double) * 3 * ns);
-    r->grid.face = malloc(sizeof(int) * ns);
-    r->grid.bary = malloc(sizeof(double) * 3 * ns);
-    if (!r->uv || !r->beta_max || !r->beta_eff || !r->grid.points || !r->grid.face ||
-        !r->grid.bary) {
-        fprintf(stderr, "number_bench: out of memory\n");
-        exit(1);
-    }
-    for (size_t i = 0; i < 2 * (size_t)nv; i++)
-        r->uv[i] = uniform();
-    for (int i = 0; i < nv; i++) {
-        r->beta_max[i] = 10 * uniform();
-        r->beta_eff[i] = fmin(r->beta_max[i], 2.0);
-    }
-    for (size_t s = 0; s < ns; s++) {
-        for (int k = 0; k < 3; k++) {
-            r->grid.points[3 * s + k] = 2 * uniform() - 1;
-            r->grid.bary[3 * s + k] = uniform();
-        }
-        r->grid.face[s] = (int)(next_u64() % (uint64_t)r->nf);
-    }
-    r->solver_name = "bench";
-}
-
 static void time_document(int runs)
 {
     struct ap_result r;
-    synthetic_result(&r, 1000000, 256, 256);
+    if (test_result_synthetic(1000000, 256, 256, 1, &r) != 0) {
+        fprintf(stderr, "number_bench: out of memory\n");
+        exit(1);
+    }
     for (int per_vertex = 0; per_vertex <= 1; per_vertex++) {
         double t[32];
         size_t len = 0;
@@ -170,12 +137,7 @@ static void time_document(int runs)
         printf("api_result_json 1M vertices, grid 256x256%s: %.1f ms median (%.1f MB)\n",
                per_vertex ? ", per_vertex" : "", median(t, runs), (double)len / 1e6);
     }
-    free(r.uv);
-    free(r.beta_max);
-    free(r.beta_eff);
-    free(r.grid.points);
-    free(r.grid.face);
-    free(r.grid.bary);
+    test_result_synthetic_free(&r);
 }
 
 int main(int argc, char **argv)

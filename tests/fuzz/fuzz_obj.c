@@ -5,7 +5,7 @@
  * Build and run (from the repository root):
  *   clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -I. \
  *       -fsanitize=fuzzer,address,undefined tests/fuzz/fuzz_obj.c $(find api -name '*.c') core/status.c \
- *       -lcjson -lm -o /tmp/fuzz_obj
+ *       -lcjson -lz -lm -o /tmp/fuzz_obj
  *   /tmp/fuzz_obj -max_len=65536 tests/data
  */
 #include "api/mesh_io.h"

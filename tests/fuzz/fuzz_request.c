@@ -7,7 +7,7 @@
  * Build and run (from the repository root):
  *   clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -I. \
  *       -fsanitize=fuzzer,address,undefined tests/fuzz/fuzz_request.c $(find api -name '*.c') core/status.c \
- *       -lcjson -lm -o /tmp/fuzz_request
+ *       -lcjson -lz -lm -o /tmp/fuzz_request
  *   /tmp/fuzz_request -max_len=65536
  */
 #include "api/request.h"
