@@ -57,6 +57,14 @@ bool api_mesh_read_off(const char *text, size_t len, struct api_mesh *out, struc
  * anything is allocated for them; over INT_MAX/3 vertices is
  * API_CODE_TOO_MANY_VERTICES; out of memory is the core's AP_ENOMEM. */
 bool api_mesh_read_ply(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
+/* The vertex and face counts a PLY header declares (after the same header
+ * checks as api_mesh_read_ply, so they fit in len), without reading the
+ * data: a caller can refuse too many vertices before anything is
+ * allocated for them. The reader itself allocates at most about 12 bytes
+ * per byte of input (a polygon of 1-byte ids fans into 12 bytes of
+ * triangles per id; three 1-byte coordinates make 24 bytes of vertex). */
+bool api_mesh_ply_counts(const char *text, size_t len, long long *nv, long long *nf,
+                         struct api_error *err);
 /* {"vertices": [[x,y,z],...], "faces": [[a,b,c],...]} given as text. */
 bool api_mesh_read_json(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
 /* The same from a parsed cJSON object; field names it in errors ("mesh"

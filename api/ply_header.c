@@ -39,12 +39,6 @@ static const struct {
     {"float64", PLY_FLOAT64},
 };
 
-size_t ply_type_size(enum ply_type t)
-{
-    static const size_t size[] = {0, 1, 1, 2, 2, 4, 4, 4, 8};
-    return (unsigned)t < sizeof size / sizeof size[0] ? size[t] : 0;
-}
-
 bool ply_type_is_integer(enum ply_type t)
 {
     return t >= PLY_INT8 && t <= PLY_UINT32;

@@ -72,8 +72,12 @@ bool ply_has_magic(const char *text, size_t len);
 bool ply_header_parse(const char *text, size_t len, struct ply_header *h, struct api_error *err);
 void ply_header_free(struct ply_header *h);
 
-/* Bytes of a binary value of type t (0 for PLY_NONE). */
-size_t ply_type_size(enum ply_type t);
+/* Bytes of a binary value of type t (0 for PLY_NONE); inline, as the
+ * reader asks for every value. */
+static inline size_t ply_type_size(enum ply_type t)
+{
+    return t == PLY_NONE ? 0 : t <= PLY_UINT8 ? 1 : t <= PLY_UINT16 ? 2 : t <= PLY_FLOAT32 ? 4 : 8;
+}
 bool ply_type_is_integer(enum ply_type t);
 
 /* A printable copy of a name from the file for an error detail: at most 32

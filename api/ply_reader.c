@@ -82,31 +82,44 @@ static bool word_ended(const struct cursor *c, const char *q)
 }
 
 /* The n-byte (1, 2, 4, 8) unsigned value at p in the file's byte order. */
-static uint64_t load_bits(const unsigned char *p, size_t n, bool big)
+static inline uint64_t load_bits(const unsigned char *p, size_t n, bool big)
 {
     uint64_t v = 0;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    if (!big) { /* the file's order is the host's: the low n bytes of v */
+        memcpy(&v, p, n);
+        return v;
+    }
+#endif
     for (size_t k = 0; k < n; k++)
         v = v << 8 | p[big ? k : n - 1 - k];
     return v;
 }
 
-static bool is_signed(enum ply_type t)
+/* A binary integer of type t at p (a switch, so each size is a constant). */
+static inline long long decode_int(const unsigned char *p, enum ply_type t, bool big)
 {
-    return t == PLY_INT8 || t == PLY_INT16 || t == PLY_INT32;
-}
-
-/* A binary integer of type t at p. */
-static long long decode_int(const unsigned char *p, enum ply_type t, bool big)
-{
-    size_t n = ply_type_size(t);
-    uint64_t b = load_bits(p, n, big);
-    if (is_signed(t) && (b >> (8 * n - 1)))
-        return (long long)b - (long long)(1ull << (8 * n));
-    return (long long)b;
+    uint64_t b;
+    switch (t) {
+    case PLY_INT8:
+        return p[0] >= 0x80 ? (long long)p[0] - 0x100 : p[0];
+    case PLY_UINT8:
+        return p[0];
+    case PLY_INT16:
+        b = load_bits(p, 2, big);
+        return b >= 0x8000 ? (long long)b - 0x10000 : (long long)b;
+    case PLY_UINT16:
+        return (long long)load_bits(p, 2, big);
+    case PLY_INT32:
+        b = load_bits(p, 4, big);
+        return b >= 0x80000000u ? (long long)b - 0x100000000ll : (long long)b;
+    default: /* PLY_UINT32; the header admits no other integer type */
+        return (long long)load_bits(p, 4, big);
+    }
 }
 
 /* A binary value of any type t at p, as a double. */
-static double decode_double(const unsigned char *p, enum ply_type t, bool big)
+static inline double decode_double(const unsigned char *p, enum ply_type t, bool big)
 {
     if (t == PLY_FLOAT32) {
         uint32_t u = (uint32_t)load_bits(p, 4, big);
@@ -248,10 +261,15 @@ static bool read_face(struct cursor *c, const struct entry_ctx *x, struct sink *
     if (!api_grow((void **)&s->poly, &s->poly_cap, (size_t)n, sizeof(int)) ||
         !api_grow((void **)&s->tri, &s->tri_cap, 3 * (s->nf + (size_t)n - 2), sizeof(int)))
         return api_fail_nomem(err, "reading the PLY faces");
+    size_t width = ply_type_size(x->pr->type);
     for (long long k = 0; k < n; k++) {
         long long id;
-        if (!read_int(c, x->pr->type, &id))
+        if (!c->ascii) { /* read_length checked the n ids fit */
+            id = decode_int(c->p, x->pr->type, c->big);
+            c->p += width;
+        } else if (!read_int(c, x->pr->type, &id)) {
             return fail_value(c, x, "a vertex id is not an integer", err);
+        }
         /* Range is the core's check; clamp so it still sees out of range. */
         s->poly[k] = id < INT_MIN ? INT_MIN : id > INT_MAX ? INT_MAX : (int)id;
     }
@@ -333,6 +351,18 @@ static bool read_element(struct cursor *c, const struct ply_header *h, const str
             if (!read_property(c, &x, s, err))
                 return false;
         }
+    return true;
+}
+
+bool api_mesh_ply_counts(const char *text, size_t len, long long *nv, long long *nf,
+                         struct api_error *err)
+{
+    struct ply_header h;
+    if (!ply_header_parse(text, len, &h, err))
+        return false;
+    *nv = h.elems[h.vertex].count;
+    *nf = h.elems[h.face].count;
+    ply_header_free(&h);
     return true;
 }
 

@@ -8,8 +8,8 @@
  * x, y, z are doubles, not floats: the input's coordinates come back bit
  * for bit (every common reader -- rply, MeshLab/vcglib, Blender, Open3D,
  * trimesh, plyfile -- takes double); u, v are doubles for the same reason.
- * Binary is little endian (what x86 and ARM tools write), written byte by
- * byte so the host's byte order does not matter; ASCII prints numbers with
+ * Binary is little endian (what x86 and ARM tools write), copied as is on
+ * little-endian hosts and written byte by byte on others; ASCII prints numbers with
  * api_buf_number (shortest form that reads back as the same double).
  */
 #include "api/mesh_io.h"
@@ -35,8 +35,12 @@ static void put_header(const struct ap_mesh *m, enum api_ply_encoding enc, struc
                    enc == API_PLY_ASCII ? "ascii" : "binary_little_endian", m->nv, m->nf);
 }
 
-static unsigned char *put_le(unsigned char *p, uint64_t v, int n)
+static inline unsigned char *put_le(unsigned char *p, uint64_t v, int n)
 {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    memcpy(p, &v, (size_t)n); /* the host's order is the file's: v's low n bytes */
+    return p + n;
+#endif
     for (int k = 0; k < n; k++, v >>= 8)
         *p++ = (unsigned char)(v & 0xff);
     return p;

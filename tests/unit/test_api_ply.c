@@ -541,6 +541,22 @@ static void test_truncations(void)
     }
 }
 
+static void test_counts_before_reading(void)
+{
+    char *text;
+    size_t len;
+    struct api_error e;
+    long long nv = -1, nf = -1;
+    if (!api_read_file("tests/data/ply_square_binary_be.ply", &text, &len, &e))
+        return;
+    CHECK(api_mesh_ply_counts(text, len, &nv, &nf, &e) && nv == 6 && nf == 3, "%lld %lld", nv, nf);
+    free(text);
+    const char *hostile = bad_headers[sizeof bad_headers / sizeof bad_headers[0] - 1].text;
+    CHECK(!api_mesh_ply_counts(hostile, strlen(hostile), &nv, &nf, &e) &&
+              e.code == API_CODE_MALFORMED_PLY,
+          "counts the file cannot hold are refused here too");
+}
+
 static void test_sniff(void)
 {
     CHECK(api_mesh_sniff("ply\n", 4) == API_FORMAT_PLY, "LF");
@@ -573,6 +589,7 @@ int main(int argc, char **argv)
         {"negative and huge ids are the core's index_out_of_range", test_ids_are_the_cores_check},
         {"elements without properties cost nothing", test_empty_elements_cost_nothing},
         {"truncation at every byte offset is an error", test_truncations},
+        {"the declared counts, before reading", test_counts_before_reading},
         {"sniffed by the first line; CR-only headers", test_sniff},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
