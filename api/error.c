@@ -106,11 +106,6 @@ bool api_fail(struct api_error *err, enum api_code code, const char *fmt, ...)
     return false;
 }
 
-bool api_fail_nomem(struct api_error *err, const char *what)
-{
-    return api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory %s", what);
-}
-
 bool api_fail_core(struct api_error *err, const struct ap_error *core)
 {
     if (err) {

@@ -56,8 +56,6 @@ bool api_fail(struct api_error *err, enum api_code code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
-/* API_CODE_OUT_OF_MEMORY with "out of memory <what>"; returns false. */
-bool api_fail_nomem(struct api_error *err, const char *what);
 /* Copies a core error into err; returns false. */
 bool api_fail_core(struct api_error *err, const struct ap_error *core);
 

@@ -119,7 +119,7 @@ struct api_gunzip *api_gunzip_new(enum api_encoding enc, size_t limit, struct ap
 {
     struct api_gunzip *z = calloc(1, sizeof *z);
     if (!z) {
-        api_fail_nomem(err, "starting the body decoder");
+        api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory starting the body decoder");
         return NULL;
     }
     z->enc = enc;
@@ -129,7 +129,7 @@ struct api_gunzip *api_gunzip_new(enum api_encoding enc, size_t limit, struct ap
     if (rc != Z_OK) {
         free(z);
         if (rc == Z_MEM_ERROR)
-            api_fail_nomem(err, "starting the body decoder");
+            api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory starting the body decoder");
         else
             api_fail(err, API_CODE_INTERNAL, "inflateInit2 failed (%d)", rc);
         return NULL;
@@ -169,7 +169,7 @@ static bool inflate_input(struct api_gunzip *z, struct api_buf *out, struct api_
         size_t room = z->limit - z->decoded;            /* decoded <= limit here */
         size_t chunk = room < CHUNK ? room + 1 : CHUNK; /* one byte past the limit tells */
         if (!api_buf_reserve(out, chunk))
-            return api_fail_nomem(err, "decoding the request body");
+            return api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory decoding the request body");
         z->s.next_out = (Bytef *)(out->data + out->len);
         z->s.avail_out = (uInt)chunk;
         int rc = inflate(&z->s, Z_NO_FLUSH);
@@ -188,7 +188,7 @@ static bool inflate_input(struct api_gunzip *z, struct api_buf *out, struct api_
             return true;
         }
         if (rc == Z_MEM_ERROR)
-            return api_fail_nomem(err, "decoding the request body");
+            return api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory decoding the request body");
         if (rc == Z_BUF_ERROR || (rc == Z_OK && z->s.avail_in == 0 && z->s.avail_out > 0))
             return true; /* wants more input */
         if (rc != Z_OK)
@@ -260,7 +260,7 @@ bool api_gzip_compress(const void *data, size_t n, int level, struct api_buf *ou
     int rc = deflateInit2(&s, huffman ? 1 : level, Z_DEFLATED, 15 + 16, 8,
                           huffman ? Z_HUFFMAN_ONLY : Z_DEFAULT_STRATEGY);
     if (rc == Z_MEM_ERROR)
-        return api_fail_nomem(err, "starting the gzip compressor");
+        return api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory starting the gzip compressor");
     if (rc != Z_OK)
         return api_fail(err, API_CODE_INTERNAL, "deflateInit2 failed (level %d)", level);
     bool ok = false;
@@ -268,7 +268,7 @@ bool api_gzip_compress(const void *data, size_t n, int level, struct api_buf *ou
     size_t left = n;
     /* deflateBound: one pass, one allocation, for any input. */
     if (!api_buf_reserve(out, (size_t)deflateBound(&s, (uLong)n) + 64)) {
-        api_fail_nomem(err, "compressing the response");
+        api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory compressing the response");
         goto cleanup_stream;
     }
     for (rc = Z_OK; rc != Z_STREAM_END;) {
@@ -279,7 +279,7 @@ bool api_gzip_compress(const void *data, size_t n, int level, struct api_buf *ou
             left -= s.avail_in;
         }
         if (!api_buf_reserve(out, CHUNK)) {
-            api_fail_nomem(err, "compressing the response");
+            api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory compressing the response");
             goto cleanup_stream;
         }
         size_t room = out->cap - out->len - 1;

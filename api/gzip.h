@@ -38,7 +38,7 @@ bool api_accepts_gzip(const char *accept_encoding);
 struct api_gunzip;
 
 /* A decoder for enc (gzip or deflate) whose output may not pass limit
- * bytes. NULL when out of memory (err: AP_ENOMEM, 503). */
+ * bytes. NULL when out of memory (err: API_CODE_OUT_OF_MEMORY, 503). */
 struct api_gunzip *api_gunzip_new(enum api_encoding enc, size_t limit, struct api_error *err);
 
 /* Decodes the next n bytes of the body, appending to out (the same buffer
@@ -48,7 +48,7 @@ struct api_gunzip *api_gunzip_new(enum api_encoding enc, size_t limit, struct ap
  *   API_CODE_MALFORMED_ENCODING  a corrupt stream, or trailing bytes that
  *                             are not a gzip member; the detail names the
  *                             byte offset in the compressed body
- *   the core's AP_ENOMEM      out of memory (503)
+ *   API_CODE_OUT_OF_MEMORY    out of memory (503)
  * After a false return the decoder refuses further input. */
 bool api_gunzip_feed(struct api_gunzip *z, const void *data, size_t n, struct api_buf *out,
                      struct api_error *err);
@@ -72,7 +72,7 @@ void api_gunzip_free(struct api_gunzip *z); /* NULL-safe */
 #define API_GZIP_RESPONSE_LEVEL API_GZIP_HUFFMAN
 
 /* Appends data[0..n) gzip-compressed (one RFC 1952 member) at level to out.
- * False when out of memory (AP_ENOMEM; out is then partial). */
+ * False when out of memory (API_CODE_OUT_OF_MEMORY; out is then partial). */
 bool api_gzip_compress(const void *data, size_t n, int level, struct api_buf *out,
                        struct api_error *err);
 

@@ -55,7 +55,7 @@ bool api_mesh_read_off(const char *text, size_t len, struct api_mesh *out, struc
  * (header, ASCII data) or byte offset (binary data), the element, entry and
  * property; a header whose counts cannot fit in the file is refused before
  * anything is allocated for them; over INT_MAX/3 vertices is
- * API_CODE_TOO_MANY_VERTICES; out of memory is the core's AP_ENOMEM. */
+ * API_CODE_TOO_MANY_VERTICES; out of memory is API_CODE_OUT_OF_MEMORY. */
 bool api_mesh_read_ply(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
 /* The vertex and face counts a PLY header declares (after the same header
  * checks as api_mesh_read_ply, so they fit in len), without reading the

@@ -141,7 +141,7 @@ static bool parse_element(struct ply_header *h, const struct token *t, int n, lo
                         "line %ld: expected 'element <name> <count>' with a non-negative count",
                         line);
     if (!api_grow((void **)&h->elems, &h->elems_cap, h->nelems + 1, sizeof *h->elems))
-        return api_fail_nomem(err, "reading the PLY header");
+        return api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory reading the PLY header");
     h->elems[h->nelems++] =
         (struct ply_element){t[1].s, t[1].n, count, line, h->nprops, 0, true, 0, 0};
     return true;
@@ -176,7 +176,7 @@ static bool parse_property(struct ply_header *h, const struct token *t, int n, l
         pr.name = t[2].s, pr.name_len = t[2].n;
     }
     if (!api_grow((void **)&h->props, &h->props_cap, h->nprops + 1, sizeof *h->props))
-        return api_fail_nomem(err, "reading the PLY header");
+        return api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory reading the PLY header");
     h->props[h->nprops++] = pr;
     h->elems[h->nelems - 1].nprops++;
     return true;

@@ -16,6 +16,7 @@
  * end. Errors name the line (ASCII) or the byte offset (binary), the
  * element, the entry and the property.
  */
+#include "api/mesh_build.h"
 #include "api/mesh_io.h"
 #include "api/ply_header.h"
 #include "api/text_scan.h"
@@ -40,11 +41,14 @@ struct entry_ctx {
     const struct ply_property *pr;
 };
 
-/* Where the mesh goes. */
+/* Where the mesh goes: the builder, the vertex being read (its x, y, z may
+ * come in any order among other properties) and the ids of the face being
+ * read. */
 struct sink {
-    double *xyz;
-    int *tri, *poly; /* poly: the ids of the face being read */
-    size_t tri_cap, poly_cap, nf;
+    struct api_mesh_builder b;
+    double v[3];
+    int *poly;
+    size_t poly_cap;
 };
 
 static bool fail_entry(const struct cursor *c, const struct entry_ctx *x, const char *what,
@@ -256,11 +260,8 @@ static bool read_face(struct cursor *c, const struct entry_ctx *x, struct sink *
         snprintf(what, sizeof what, "%lld vertices, a face needs at least 3", n);
         return fail_entry(c, x, what, err);
     }
-    if (s->nf + (size_t)n - 2 >= (size_t)INT_MAX / 3)
-        return fail_entry(c, x, "too many triangles", err);
-    if (!api_grow((void **)&s->poly, &s->poly_cap, (size_t)n, sizeof(int)) ||
-        !api_grow((void **)&s->tri, &s->tri_cap, 3 * (s->nf + (size_t)n - 2), sizeof(int)))
-        return api_fail_nomem(err, "reading the PLY faces");
+    if (!api_grow((void **)&s->poly, &s->poly_cap, (size_t)n, sizeof(int)))
+        return api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory reading the PLY faces");
     size_t width = ply_type_size(x->pr->type);
     for (long long k = 0; k < n; k++) {
         long long id;
@@ -273,11 +274,11 @@ static bool read_face(struct cursor *c, const struct entry_ctx *x, struct sink *
         /* Range is the core's check; clamp so it still sees out of range. */
         s->poly[k] = id < INT_MIN ? INT_MIN : id > INT_MAX ? INT_MAX : (int)id;
     }
-    for (long long k = 1; k + 1 < n; k++) {
-        int *t = s->tri + 3 * s->nf++;
-        t[0] = s->poly[0];
-        t[1] = s->poly[k];
-        t[2] = s->poly[k + 1];
+    if (!api_builder_polygon(&s->b, s->poly, (size_t)n)) {
+        char where[48];
+        snprintf(where, sizeof where, c->ascii ? "line %ld" : "byte %ld",
+                 c->ascii ? c->line : (long)(c->p - c->start));
+        return api_builder_fail(&s->b, err, API_CODE_MALFORMED_PLY, where);
     }
     return true;
 }
@@ -290,7 +291,7 @@ static bool read_property(struct cursor *c, const struct entry_ctx *x, struct si
     case PLY_ROLE_X:
     case PLY_ROLE_Y:
     case PLY_ROLE_Z:
-        if (!read_double(c, pr->type, &s->xyz[3 * (size_t)x->i + (pr->role - PLY_ROLE_X)]))
+        if (!read_double(c, pr->type, &s->v[pr->role - PLY_ROLE_X]))
             return fail_value(c, x, "not a number", err);
         return true;
     case PLY_ROLE_INDICES:
@@ -328,10 +329,11 @@ static bool read_fixed(struct cursor *c, const struct ply_header *h, const struc
             }
             at += ply_type_size(pr->type);
         }
-        for (size_t i = 0; i < n; i++) {
+        for (size_t i = 0; i < n; i++) { /* reserved: api_builder_vertex cannot fail */
             const unsigned char *base = c->p + i * e->entry_size;
-            for (int k = 0; k < 3; k++)
-                s->xyz[3 * i + k] = decode_double(base + off[k], type[k], c->big);
+            api_builder_vertex(&s->b, decode_double(base + off[0], type[0], c->big),
+                               decode_double(base + off[1], type[1], c->big),
+                               decode_double(base + off[2], type[2], c->big));
         }
     }
     c->p += n * e->entry_size;
@@ -345,12 +347,16 @@ static bool read_element(struct cursor *c, const struct ply_header *h, const str
         return true; /* takes no bytes, however many entries it claims */
     if (!c->ascii && e->fixed)
         return read_fixed(c, h, e, s, err);
-    for (long long i = 0; i < e->count; i++)
+    bool vertex = e == &h->elems[h->vertex];
+    for (long long i = 0; i < e->count; i++) {
         for (size_t j = e->first; j < e->first + e->nprops; j++) {
             struct entry_ctx x = {e, i, &h->props[j]};
             if (!read_property(c, &x, s, err))
                 return false;
         }
+        if (vertex) /* reserved: cannot fail */
+            api_builder_vertex(&s->b, s->v[0], s->v[1], s->v[2]);
+    }
     return true;
 }
 
@@ -372,13 +378,13 @@ bool api_mesh_read_ply(const char *text, size_t len, struct api_mesh *out, struc
     if (!ply_header_parse(text, len, &h, err))
         return false;
     bool ok = false;
-    size_t nv = (size_t)h.elems[h.vertex].count, nfaces = (size_t)h.elems[h.face].count;
-    struct sink s = {NULL, NULL, NULL, 0, 0, 0};
-    s.xyz = malloc(sizeof(double) * 3 * (nv ? nv : 1));
-    /* One triangle per face is the usual case; the header check bounds it. */
-    if (!s.xyz || !api_grow((void **)&s.tri, &s.tri_cap,
-                            3 * (nfaces < INT_MAX / 3 ? nfaces : INT_MAX / 3), sizeof(int))) {
-        api_fail_nomem(err, "reading the PLY vertices");
+    struct sink s = {.poly = NULL, .poly_cap = 0};
+    api_builder_init(&s.b);
+    /* The header check bounds both counts by the file's size; one triangle
+     * per face is the usual case. */
+    if (!api_builder_reserve(&s.b, (size_t)h.elems[h.vertex].count,
+                             (size_t)h.elems[h.face].count)) {
+        api_builder_fail(&s.b, err, API_CODE_MALFORMED_PLY, "the PLY header");
         goto cleanup_sink;
     }
     const unsigned char *base = (const unsigned char *)text;
@@ -387,16 +393,10 @@ bool api_mesh_read_ply(const char *text, size_t len, struct api_mesh *out, struc
     for (size_t i = 0; i < h.nelems; i++)
         if (!read_element(&c, &h, &h.elems[i], &s, err))
             goto cleanup_sink;
-    out->nv = (int)nv;
-    out->nf = (int)s.nf;
-    out->xyz = s.xyz;
-    out->tri = s.tri;
-    s.xyz = NULL;
-    s.tri = NULL;
+    api_builder_finish(&s.b, out);
     ok = true;
 cleanup_sink:
-    free(s.xyz);
-    free(s.tri);
+    api_builder_free(&s.b);
     free(s.poly);
     ply_header_free(&h);
     return ok;

@@ -31,8 +31,7 @@ static void check_round_trip(const struct api_mesh *m)
     api_ply_write_uv(&view, uv, API_PLY_BINARY_LE, &b);
     if (!b.failed) {
         if (!api_mesh_read_ply(b.data, b.len, &back, &err) || back.nv != m->nv ||
-            back.nf != m->nf ||
-            memcmp(back.xyz, m->xyz, sizeof(double) * 3 * (size_t)m->nv) != 0 ||
+            back.nf != m->nf || memcmp(back.xyz, m->xyz, sizeof(double) * 3 * (size_t)m->nv) != 0 ||
             (m->nf && memcmp(back.tri, m->tri, sizeof(int) * 3 * (size_t)m->nf) != 0))
             __builtin_trap(); /* the writer's output must read back unchanged */
         api_mesh_free(&back);

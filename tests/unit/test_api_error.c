@@ -157,15 +157,6 @@ static void test_problem_json(void)
     api_buf_free(&b);
 }
 
-static void test_nomem_is_503(void)
-{
-    struct api_error e;
-    CHECK(!api_fail_nomem(&e, "reading the PLY vertices"), "returns false");
-    CHECK(api_error_http_status(&e) == 503, "status %d", api_error_http_status(&e));
-    CHECK(strcmp(api_error_code(&e), "out_of_memory") == 0, "%s", api_error_code(&e));
-    CHECK(strstr(e.detail, "PLY vertices") != NULL, "detail says what: %s", e.detail);
-}
-
 int main(int argc, char **argv)
 {
     static const struct test_case cases[] = {
@@ -174,7 +165,6 @@ int main(int argc, char **argv)
         {"api codes: HTTP status and stable code of each", test_api_codes},
         {"every code string is distinct", test_codes_distinct},
         {"problem+json parses back with every field", test_problem_json},
-        {"api_fail_nomem is the core's 503 out_of_memory", test_nomem_is_503},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }

@@ -547,8 +547,10 @@ static void test_counts_before_reading(void)
     size_t len;
     struct api_error e;
     long long nv = -1, nf = -1;
-    if (!api_read_file("tests/data/ply_square_binary_be.ply", &text, &len, &e))
+    if (!(text = test_read_file("tests/data/ply_square_binary_be.ply", &len))) {
+        CHECK(false, "cannot read the fixture");
         return;
+    }
     CHECK(api_mesh_ply_counts(text, len, &nv, &nf, &e) && nv == 6 && nf == 3, "%lld %lld", nv, nf);
     free(text);
     const char *hostile = bad_headers[sizeof bad_headers / sizeof bad_headers[0] - 1].text;
