@@ -14,32 +14,13 @@
  */
 #include "api/gzip.h"
 #include "api/result_json.h"
+#include "tests/support/bench_clock.h"
 #include "tests/support/result_gen.h"
 #include "tests/support/testlib.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-
-static double cpu_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec / 1e6;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static double median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
-}
 
 static bool load_document(const char *path, struct api_buf *doc)
 {
@@ -70,20 +51,20 @@ static double time_gunzip(const struct api_buf *gz, size_t expect, int runs)
         struct api_buf out;
         struct api_error e;
         api_buf_init(&out);
-        double t0 = cpu_ms();
+        double t0 = bench_cpu_ms();
         struct api_gunzip *z = api_gunzip_new(API_ENCODING_GZIP, expect, &e);
         bool ok = z != NULL;
         for (size_t at = 0; ok && at < gz->len; at += 65536)
             ok = api_gunzip_feed(z, gz->data + at, gz->len - at < 65536 ? gz->len - at : 65536,
                                  &out, &e);
         ok = ok && api_gunzip_finish(z, &e);
-        t[k] = cpu_ms() - t0;
+        t[k] = bench_cpu_ms() - t0;
         if (!ok || out.len != expect)
             fprintf(stderr, "gzip_bench: decode failed: %s\n", ok ? "length" : e.detail);
         api_gunzip_free(z);
         api_buf_free(&out);
     }
-    return median(t, runs);
+    return bench_median(t, runs);
 }
 
 int main(int argc, char **argv)
@@ -107,17 +88,17 @@ int main(int argc, char **argv)
             struct api_buf gz;
             struct api_error e;
             api_buf_init(&gz);
-            double t0 = cpu_ms();
+            double t0 = bench_cpu_ms();
             if (!api_gzip_compress(doc.data, doc.len, levels[i], &gz, &e))
                 fprintf(stderr, "gzip_bench: %s\n", e.detail);
-            t[k] = cpu_ms() - t0;
+            t[k] = bench_cpu_ms() - t0;
             size = gz.len;
             if (levels[i] == API_GZIP_RESPONSE_LEVEL && k == 0)
                 response_gz = gz;
             else
                 api_buf_free(&gz);
         }
-        double ms = median(t, runs);
+        double ms = bench_median(t, runs);
         char name[16];
         if (levels[i] == API_GZIP_HUFFMAN)
             snprintf(name, sizeof name, "huffman");

@@ -15,6 +15,8 @@
  * against another revision's library to compare revisions.
  */
 #include "api/result_json.h"
+#include "tests/support/mesh_gen.h"
+#include "tests/support/bench_clock.h"
 #include "tests/support/result_gen.h"
 
 #include <math.h>
@@ -22,41 +24,19 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #define COUNT 1000000
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec / 1e9;
-}
+static struct test_rng rng = {0x9E3779B97F4A7C15ull};
 
-static uint64_t rng = 0x9E3779B97F4A7C15ull;
 static uint64_t next_u64(void)
 {
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return rng;
+    return test_rng_next(&rng);
 }
 
 static double uniform(void)
 {
     return (double)(next_u64() >> 11) / 9007199254740992.0;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static double median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
 }
 
 static void printf_number(struct api_buf *b, double x)
@@ -79,15 +59,15 @@ static double time_numbers(const double *xs, int runs, void (*put)(struct api_bu
         struct api_buf b;
         api_buf_init(&b);
         api_buf_reserve(&b, (size_t)COUNT * 26);
-        double t0 = now_s();
+        double t0 = bench_cpu_ms();
         for (int i = 0; i < COUNT; i++) {
             put(&b, xs[i]);
             api_buf_append(&b, ",", 1);
         }
-        t[r] = (now_s() - t0) * 1e9 / COUNT;
+        t[r] = (bench_cpu_ms() - t0) * 1e6 / COUNT;
         api_buf_free(&b);
     }
-    return median(t, runs);
+    return bench_median(t, runs);
 }
 
 static void fill(double *xs, int kind)
@@ -128,14 +108,14 @@ static void time_document(int runs)
         for (int k = 0; k < runs; k++) {
             struct api_buf b;
             api_buf_init(&b);
-            double t0 = now_s();
+            double t0 = bench_cpu_ms();
             api_result_json(&r, per_vertex, &b);
-            t[k] = (now_s() - t0) * 1e3;
+            t[k] = bench_cpu_ms() - t0;
             len = b.len;
             api_buf_free(&b);
         }
         printf("api_result_json 1M vertices, grid 256x256%s: %.1f ms median (%.1f MB)\n",
-               per_vertex ? ", per_vertex" : "", median(t, runs), (double)len / 1e6);
+               per_vertex ? ", per_vertex" : "", bench_median(t, runs), (double)len / 1e6);
     }
     test_result_synthetic_free(&r);
 }

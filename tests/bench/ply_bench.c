@@ -11,31 +11,12 @@
  * median CPU time of each write and read.
  */
 #include "api/mesh_io.h"
+#include "tests/support/bench_clock.h"
 #include "tests/support/mesh_gen.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-
-static double cpu_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec / 1e6;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static double median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
-}
 
 typedef bool (*reader)(const char *, size_t, struct api_mesh *, struct api_error *);
 
@@ -45,14 +26,14 @@ static double time_read(reader read, const char *text, size_t len, int nv, int r
     for (int k = 0; k < runs; k++) {
         struct api_mesh m = {0, 0, NULL, NULL};
         struct api_error e;
-        double t0 = cpu_ms();
+        double t0 = bench_cpu_ms();
         bool ok = read(text, len, &m, &e);
-        t[k] = cpu_ms() - t0;
+        t[k] = bench_cpu_ms() - t0;
         if (!ok || m.nv != nv)
             fprintf(stderr, "ply_bench: read failed: %s\n", ok ? "vertex count" : e.detail);
         api_mesh_free(&m);
     }
-    return median(t, runs);
+    return bench_median(t, runs);
 }
 
 static double time_write(const struct ap_mesh *m, const double *uv, enum api_ply_encoding enc,
@@ -62,15 +43,15 @@ static double time_write(const struct ap_mesh *m, const double *uv, enum api_ply
     for (int k = 0; k < runs; k++) {
         struct api_buf b;
         api_buf_init(&b);
-        double t0 = cpu_ms();
+        double t0 = bench_cpu_ms();
         api_ply_write_uv(m, uv, enc, &b);
-        t[k] = cpu_ms() - t0;
+        t[k] = bench_cpu_ms() - t0;
         if (k == 0)
             *keep = b;
         else
             api_buf_free(&b);
     }
-    return median(t, runs);
+    return bench_median(t, runs);
 }
 
 int main(int argc, char **argv)

@@ -13,6 +13,7 @@
  *     round-tripping precision.
  */
 #include "api/buf.h"
+#include "tests/support/mesh_gen.h"
 #include "tests/support/testlib.h"
 
 #include <float.h>
@@ -22,13 +23,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-static uint64_t rng = 0x243F6A8885A308D3ull;
+static struct test_rng rng = {0x243F6A8885A308D3ull};
+
 static uint64_t next_u64(void)
 {
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return rng;
+    return test_rng_next(&rng);
 }
 
 static double from_bits(uint64_t u)
