@@ -7,9 +7,10 @@
  * built by default.
  *
  * Build and run (from the repository root):
- *   clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -I. \
- *       -fsanitize=fuzzer,address,undefined tests/fuzz/fuzz_gzip.c $(find api -name '*.c') core/status.c \
- *       -lcjson -lz -lm -o /tmp/fuzz_gzip
+ *   clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -I. -I/usr/include/suitesparse \
+ *       -fsanitize=fuzzer,address,undefined tests/fuzz/fuzz_gzip.c api/[a-z]*.c core/[a-z]*.c \
+ *       -lcjson -lz -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm -lpthread \
+ *       -o /tmp/fuzz_gzip
  *   mkdir -p /tmp/gzip_corpus && for f in tests/data/gzip_*.gz; do \
  *       (printf '\040'; cat "$f") > /tmp/gzip_corpus/$(basename "$f"); done
  *   /tmp/fuzz_gzip -max_len=65536 /tmp/gzip_corpus
