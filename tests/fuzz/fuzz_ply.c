@@ -5,7 +5,8 @@
  *
  * Build and run (from the repository root):
  *   clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -I. -I/usr/include/suitesparse \
- *       -fsanitize=fuzzer,address,undefined tests/fuzz/fuzz_ply.c api/[a-z]*.c core/[a-z]*.c \
+ *       -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+ *       tests/fuzz/fuzz_ply.c api/[a-z]*.c core/[a-z]*.c \
  *       -lcjson -lz -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm -lpthread \
  *       -o /tmp/fuzz_ply
  *   mkdir -p /tmp/ply_corpus && cp tests/data/ply_*.ply /tmp/ply_corpus/
@@ -31,8 +32,10 @@ static void check_round_trip(const struct api_mesh *m)
     api_buf_init(&b);
     api_ply_write_uv(&view, uv, API_PLY_BINARY_LE, &b);
     if (!b.failed) {
+        /* (An empty array may be NULL: memcmp only on non-empty ones.) */
         if (!api_mesh_read_ply(b.data, b.len, &back, &err) || back.nv != m->nv ||
-            back.nf != m->nf || memcmp(back.xyz, m->xyz, sizeof(double) * 3 * (size_t)m->nv) != 0 ||
+            back.nf != m->nf ||
+            (m->nv && memcmp(back.xyz, m->xyz, sizeof(double) * 3 * (size_t)m->nv) != 0) ||
             (m->nf && memcmp(back.tri, m->tri, sizeof(int) * 3 * (size_t)m->nf) != 0))
             __builtin_trap(); /* the writer's output must read back unchanged */
         api_mesh_free(&back);
