@@ -174,6 +174,15 @@ static void shortest_digits(double x, uint64_t *digits, int32_t *exp10)
     uint32_t biased = (uint32_t)(bits >> 52) & 0x7ff;
     uint64_t m2 = biased ? (1ull << 52) | mant : mant;
     int32_t e2 = (biased ? (int32_t)biased : 1) - 1023 - 52 - 2;
+    int32_t point = 1075 - (int32_t)biased; /* x = m2 / 2^point */
+    if (biased && point >= 0 && point <= 52 && (m2 & ((1ull << point) - 1)) == 0) {
+        /* An integer below 2^53: its rounding interval holds no other
+         * integer, so its digits (trailing zeros dropped by the caller) are
+         * the shortest. */
+        *digits = m2 >> point;
+        *exp10 = 0;
+        return;
+    }
     bool accept = (m2 & 1) == 0;
     /* The interval is narrower below a power of two (the next double down is
      * closer), except at the smallest normal exponent. */

@@ -51,22 +51,26 @@ static void printf_number(struct api_buf *b, double x)
     api_buf_append(b, s, (size_t)n);
 }
 
-/* Median ns per number over runs, printing xs[0..COUNT) with put. */
+/* Median ns per number over runs, printing xs[0..COUNT) with put into a
+ * buffer whose pages are already touched (the printer's cost alone; the
+ * document timing below includes the fresh pages). */
 static double time_numbers(const double *xs, int runs, void (*put)(struct api_buf *, double))
 {
     double t[32];
+    struct api_buf b;
+    api_buf_init(&b);
+    api_buf_reserve(&b, (size_t)COUNT * 26);
+    memset(b.data, ' ', b.cap);
     for (int r = 0; r < runs; r++) {
-        struct api_buf b;
-        api_buf_init(&b);
-        api_buf_reserve(&b, (size_t)COUNT * 26);
+        b.len = 0;
         double t0 = bench_cpu_ms();
         for (int i = 0; i < COUNT; i++) {
             put(&b, xs[i]);
             api_buf_append(&b, ",", 1);
         }
         t[r] = (bench_cpu_ms() - t0) * 1e6 / COUNT;
-        api_buf_free(&b);
     }
+    api_buf_free(&b);
     return bench_median(t, runs);
 }
 
