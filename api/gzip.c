@@ -10,8 +10,8 @@
  * compressed bytes are never accumulated. Offsets in errors count the
  * compressed body from 0 across every piece and member.
  *
- * Responses: see API_GZIP_RESPONSE_LEVEL in gzip.h (the measured table is
- * printed by tests/bench/gzip_bench.c).
+ * Responses: see API_GZIP_RESPONSE_LEVEL in gzip.h (measured by
+ * tests/bench/gzip_bench.c; the table is in docs/codecs.md).
  */
 #include "api/gzip.h"
 

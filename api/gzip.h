@@ -66,8 +66,8 @@ void api_gunzip_free(struct api_gunzip *z); /* NULL-safe */
 /* Compression levels: 1..9 are zlib's; API_GZIP_HUFFMAN (0, not zlib's
  * "stored") is Huffman coding without string matching (Z_HUFFMAN_ONLY).
  * A result document is mostly the digits of doubles, where string matches
- * are rare: Huffman-only compresses it as well as level 1 in half the time
- * (tests/bench/gzip_bench.c), so it is the level for responses. */
+ * are rare: Huffman-only compresses it as well as level 1 in 60-75% of the
+ * time (docs/codecs.md), so it is the level for responses. */
 #define API_GZIP_HUFFMAN        0
 #define API_GZIP_RESPONSE_LEVEL API_GZIP_HUFFMAN
 

@@ -23,7 +23,7 @@
  * Printed like %.17g with trailing zeros trimmed -- plain for decimal
  * exponents -4..16, d.ddde<exp> otherwise, exponent without '+' or leading
  * zeros -- so never longer than "%.17g" trimmed. Platforms without a
- * 128-bit integer type use snprintf("%.17g").
+ * 128-bit integer type use snprintf("%.17g"). Speed: docs/codecs.md.
  */
 #include "api/buf.h"
 

@@ -6,8 +6,8 @@
  *   element face NF:   list uchar int vertex_indices (0-based, 3 each)
  *
  * x, y, z are doubles, not floats: the input's coordinates come back bit
- * for bit (every common reader -- rply, MeshLab/vcglib, Blender, Open3D,
- * trimesh, plyfile -- takes double); u, v are doubles for the same reason.
+ * for bit, and PLY readers take the double type; u, v are doubles for the
+ * same reason (docs/codecs.md).
  * Binary is little endian (what x86 and ARM tools write), copied as is on
  * little-endian hosts and written byte by byte on others; ASCII prints numbers with
  * api_buf_number (shortest form that reads back as the same double).
