@@ -91,8 +91,9 @@ bool api_directions_from_cjson(const struct cJSON *arr, const char *field, int n
 void api_obj_write_uv(const struct ap_mesh *m, const double *uv, struct api_buf *out);
 /* The input mesh with its UVs as PLY: vertex x y z u v (doubles), face
  * "list uchar int vertex_indices" (0-based); binary little endian unless
- * API_PLY_ASCII. Reads back with api_mesh_read_ply. On allocation failure
- * out->failed is set. */
+ * API_PLY_ASCII. Reads back with api_mesh_read_ply. The values are finite
+ * for a solved mesh (ASCII would print a NaN as null). On allocation
+ * failure out->failed is set. */
 enum api_ply_encoding { API_PLY_BINARY_LE = 0, API_PLY_ASCII };
 void api_ply_write_uv(const struct ap_mesh *m, const double *uv, enum api_ply_encoding enc,
                       struct api_buf *out);
