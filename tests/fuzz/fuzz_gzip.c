@@ -10,7 +10,8 @@
  *   clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -I. -I/usr/include/suitesparse \
  *       -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
  *       tests/fuzz/fuzz_gzip.c api/[a-z]*.c core/[a-z]*.c \
- *       -lcjson -lz -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm -lpthread \
+ *       -lcjson -lcairo -lz -lcholmod -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig \
+ *       -lm -lpthread \
  *       -o /tmp/fuzz_gzip
  *   mkdir -p /tmp/gzip_corpus && for f in tests/data/gzip_*.gz; do \
  *       (printf '\040'; cat "$f") > /tmp/gzip_corpus/$(basename "$f"); done

@@ -7,7 +7,8 @@
  *   clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -I. -I/usr/include/suitesparse \
  *       -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
  *       tests/fuzz/fuzz_ply.c api/[a-z]*.c core/[a-z]*.c \
- *       -lcjson -lz -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm -lpthread \
+ *       -lcjson -lcairo -lz -lcholmod -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig \
+ *       -lm -lpthread \
  *       -o /tmp/fuzz_ply
  *   mkdir -p /tmp/ply_corpus && cp tests/data/ply_*.ply /tmp/ply_corpus/
  *   /tmp/fuzz_ply -max_len=65536 -dict=tests/fuzz/ply.dict /tmp/ply_corpus

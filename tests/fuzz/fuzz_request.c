@@ -7,7 +7,8 @@
  * Build and run (from the repository root):
  *   clang -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 -I. -I/usr/include/suitesparse \
  *       -fsanitize=fuzzer,address,undefined tests/fuzz/fuzz_request.c api/[a-z]*.c core/[a-z]*.c \
- *       -lcjson -lz -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm -lpthread \
+ *       -lcjson -lcairo -lz -lcholmod -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig \
+ *       -lm -lpthread \
  *       -o /tmp/fuzz_request
  *   /tmp/fuzz_request -max_len=65536
  */
