@@ -75,6 +75,8 @@ static void test_api_codes(void)
         {API_CODE_MALFORMED_JSON_MESH, 400, "malformed_json_mesh"},
         {API_CODE_FILE_UNREADABLE, 500, "file_unreadable"},
         {API_CODE_FILE_UNWRITABLE, 500, "file_unwritable"},
+        {API_CODE_MALFORMED_PLY, 400, "malformed_ply"},
+        {API_CODE_MALFORMED_ENCODING, 400, "malformed_encoding"},
     };
     for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
         struct api_error e;
