@@ -39,6 +39,14 @@ static bool render_mesh_obj(const struct api_request *r, const struct api_soluti
     return true;
 }
 
+static bool render_mesh_ply(const struct api_request *r, const struct api_solution *s,
+                            struct api_buf *out, struct api_error *err)
+{
+    (void)r, (void)err;
+    api_ply_write_uv(&s->mesh, s->res.uv, API_PLY_BINARY_LE, out);
+    return true;
+}
+
 static bool render_grid_obj(const struct api_request *r, const struct api_solution *s,
                             struct api_buf *out, struct api_error *err)
 {
@@ -125,6 +133,7 @@ static bool render_png(const struct api_request *r, const struct api_solution *s
 const struct api_output_format api_output_formats[] = {
     {"json", "application/json", API_P_OUT_JSON, NULL, render_document},
     {"mesh", "model/obj", API_P_OUT_OBJ, NULL, render_mesh_obj},
+    {"mesh", "model/x-ply", API_P_OUT_PLY, NULL, render_mesh_ply},
     {"grid", "model/obj", API_P_OUT_GRID_OBJ, needs_grid, render_grid_obj},
     {"field", "text/plain", API_P_OUT_FIELD, needs_field, render_field_text},
     {"picture", "image/svg+xml", API_P_OUT_SVG, picture_check, render_svg},
@@ -174,9 +183,15 @@ static bool accepts(const char *accept, const char *type, bool exact)
     return false;
 }
 
-int api_output_negotiate(int output, const char *accept, struct api_error *err)
+const char *const api_format_names[] = {"json", "obj", "ply", "svg", "png", "text", NULL};
+static const char *const format_media[] = {"application/json", "model/obj", "model/x-ply",
+                                           "image/svg+xml",    "image/png", "text/plain"};
+
+int api_output_negotiate(int output, int format, const char *accept, struct api_error *err)
 {
     const char *what = output >= 0 ? output_what[output] : NULL;
+    if (format >= 0) /* ?format= names the media type, in place of Accept */
+        accept = format_media[format];
     for (int f = 1; !what && f < api_output_format_count; f++)
         if (accepts(accept, api_output_formats[f].media_type, true))
             return f;
@@ -186,8 +201,12 @@ int api_output_negotiate(int output, const char *accept, struct api_error *err)
         if (!strcmp(api_output_formats[f].what, what) &&
             accepts(accept, api_output_formats[f].media_type, false))
             return f;
-    api_fail(err, API_CODE_NOT_ACCEPTABLE, "Accept '%s' admits no representation of output=%s",
-             accept ? accept : "", what);
+    api_fail(err, API_CODE_NOT_ACCEPTABLE, "%s '%s' admits no representation of output=%s",
+             format >= 0 ? "format" : "Accept",
+             format >= 0 ? api_format_names[format]
+             : accept    ? accept
+                         : "",
+             what);
     return -1;
 }
 

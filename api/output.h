@@ -35,10 +35,15 @@ extern const int api_output_format_count;
  * "picture" answers image/svg+xml or image/png by Accept). */
 extern const char *const api_output_names[];
 
-/* The row to answer with: output is the index of the output parameter's
- * choice (-1 when not given), accept the Accept header (NULL: anything).
- * -1 with err (406 not_acceptable) when nothing fits. */
-int api_output_negotiate(int output, const char *accept, struct api_error *err);
+/* The choices of the format parameter (a media type by its short name:
+ * json, obj, ply, svg, png, text), NULL-terminated. */
+extern const char *const api_format_names[];
+
+/* The row to answer with: output and format are the indexes of the output
+ * and format parameters' choices (-1 when not given), accept the Accept
+ * header (NULL: anything; ignored when format is given). -1 with err (406
+ * not_acceptable) when nothing fits. */
+int api_output_negotiate(int output, int format, const char *accept, struct api_error *err);
 
 /* Whether request r can be answered with row `format` (the grid needs the
  * grid parameter, a picture what it draws); false with err (400

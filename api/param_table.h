@@ -71,10 +71,16 @@ API_PARAM(PICTURE_VIEW, .name = "picture_view", .alias = "view", .type = API_T_V
           .where = API_IN_ALL, .metavar = "x,y,z",
           .help = "texture and field pictures: the direction towards the eye (default: the one of "
                   "least area foreshortening)")
+API_PARAM(FORMAT, .name = "format", .type = API_T_ENUM, .where = API_IN_QUERY,
+          .choices = api_format_names, .metavar = "NAME",
+          .help = "the media type to answer in, instead of the Accept header: json, obj, ply "
+                  "(model/x-ply), svg, png, text")
 API_PARAM(OUT_JSON, .name = "out_json", .type = API_T_TEXT, .where = API_IN_CLI, .metavar = "FILE",
           .help = "write the JSON document here (default: standard output)")
 API_PARAM(OUT_OBJ, .name = "out_obj", .type = API_T_TEXT, .where = API_IN_CLI, .metavar = "FILE",
           .help = "write the input mesh with its UVs (vt lines, f v/vt)")
+API_PARAM(OUT_PLY, .name = "out_ply", .type = API_T_TEXT, .where = API_IN_CLI, .metavar = "FILE",
+          .help = "write the input mesh with its UVs as binary PLY (u, v vertex properties)")
 API_PARAM(OUT_GRID_OBJ, .name = "out_grid_obj", .type = API_T_TEXT, .where = API_IN_CLI,
           .metavar = "FILE", .help = "write the remeshed grid as an OBJ quad mesh (needs --grid)")
 API_PARAM(OUT_FIELD, .name = "out_field", .type = API_T_TEXT, .where = API_IN_CLI,

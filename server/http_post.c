@@ -20,15 +20,12 @@ static const struct {
     const char *media_type;
     enum api_body_kind kind;
 } body_types[] = {
-    {"application/json", API_BODY_JSON},
-    {"model/obj", API_BODY_OBJ},
-    {"text/x-obj", API_BODY_OBJ},
-    {"application/x-tgif", API_BODY_OBJ},
-    {"text/plain", API_BODY_MESH},
-    {"application/octet-stream", API_BODY_MESH},
-    {"model/off", API_BODY_MESH},
-    {"text/x-off", API_BODY_MESH},
-    {"multipart/form-data", API_BODY_MULTIPART},
+    {"application/json", API_BODY_JSON}, {"model/obj", API_BODY_OBJ},
+    {"text/x-obj", API_BODY_OBJ},        {"application/x-tgif", API_BODY_OBJ},
+    {"text/plain", API_BODY_MESH},       {"application/octet-stream", API_BODY_MESH},
+    {"model/off", API_BODY_MESH},        {"text/x-off", API_BODY_MESH},
+    {"model/x-ply", API_BODY_MESH},      {"model/ply", API_BODY_MESH},
+    {"application/ply", API_BODY_MESH},  {"multipart/form-data", API_BODY_MULTIPART},
 };
 #define N_BODY_TYPES (sizeof body_types / sizeof body_types[0])
 
@@ -49,11 +46,14 @@ static bool negotiate(struct request *rq, struct MHD_Connection *conn, struct ap
 {
     const char *accept = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "Accept");
     const char *output = MHD_lookup_connection_value(conn, MHD_GET_ARGUMENT_KIND, "output");
-    struct api_value v;
-    memset(&v, 0, sizeof v);
-    if (output && !api_param_parse_text(API_P_OUTPUT, output, &v, err))
+    const char *format = MHD_lookup_connection_value(conn, MHD_GET_ARGUMENT_KIND, "format");
+    struct api_value o, f;
+    memset(&o, 0, sizeof o);
+    memset(&f, 0, sizeof f);
+    if ((output && !api_param_parse_text(API_P_OUTPUT, output, &o, err)) ||
+        (format && !api_param_parse_text(API_P_FORMAT, format, &f, err)))
         return false;
-    rq->format = api_output_negotiate(output ? v.index : -1, accept, err);
+    rq->format = api_output_negotiate(output ? o.index : -1, format ? f.index : -1, accept, err);
     return rq->format >= 0;
 }
 

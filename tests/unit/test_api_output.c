@@ -37,7 +37,7 @@ static void test_output_negotiation(void)
     for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
         struct api_error e;
         memset(&e, 0, sizeof e);
-        int f = api_output_negotiate(t[i].output, t[i].accept, &e);
+        int f = api_output_negotiate(t[i].output, -1, t[i].accept, &e);
         if (!t[i].what) {
             CHECK(f < 0 && e.code == API_CODE_NOT_ACCEPTABLE, "case %zu: got %d", i, f);
             continue;
