@@ -126,6 +126,25 @@ static bool build(struct api_request *r, struct api_field_used *f, struct api_er
     return scale(&m, f, err);
 }
 
+bool api_field_adopt(struct api_field_used *f, const struct ap_mesh *m, const double *h,
+                     const char *generator, struct api_error *err)
+{
+    api_field_used_free(f);
+    f->scale = 1.0;
+    f->weight = NAN;
+    if (!(f->h_owned = new_field(m->nf, err)))
+        return false;
+    memcpy(f->h_owned, h, 3 * (size_t)m->nf * sizeof *h);
+    f->h = f->h_owned;
+    f->generator = generator;
+    f->present = true;
+    if (!describe(m, f, err)) {
+        api_field_used_free(f);
+        return false;
+    }
+    return true;
+}
+
 bool api_field_prepare(struct api_request *r, struct api_field_used *f, struct api_error *err)
 {
     double t0 = now_ms();

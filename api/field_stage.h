@@ -33,4 +33,10 @@ struct api_field_used {
 bool api_field_prepare(struct api_request *r, struct api_field_used *f, struct api_error *err);
 void api_field_used_free(struct api_field_used *f); /* idempotent */
 
+/* Makes h (3 * m->nf doubles, copied) the field *f reports: a generated
+ * field named generator (static), with its energy and singularities. Used
+ * when the field is chosen after the solve (beta=auto's error field). */
+bool api_field_adopt(struct api_field_used *f, const struct ap_mesh *m, const double *h,
+                     const char *generator, struct api_error *err);
+
 #endif

@@ -24,9 +24,15 @@ static bool render_document(const struct api_request *r, const struct api_soluti
                             struct api_buf *out, struct api_error *err)
 {
     (void)err;
-    struct api_document d = {&s->res,      s->has_approx ? &s->approx : NULL,
-                             s->approx_ms, api_request_value(r, API_P_PER_VERTEX)->flag,
-                             &s->field,    api_request_value(r, API_P_OUTPUT_FIELD)->flag};
+    struct api_document d = {
+        .res = &s->res,
+        .approx = s->has_approx ? &s->approx : NULL,
+        .approx_ms = s->approx_ms,
+        .per_vertex = api_request_value(r, API_P_PER_VERTEX)->flag,
+        .field = &s->field,
+        .field_vectors = api_request_value(r, API_P_OUTPUT_FIELD)->flag,
+        .sweep = &s->sweep,
+    };
     api_result_json(&d, out);
     return true;
 }

@@ -11,9 +11,11 @@ API_PARAM(SCHEME, .name = "scheme", .type = API_T_ENUM, .where = API_IN_ALL,
           .help = "clamped: [G 3.2], beta clamped per vertex, bijective; anisotropic: [G 3.1] "
                   "unclamped, may flip; conservative: split corners only; floater: [G eq. 3]; "
                   "floater1997: Floater's average; uniform: the umbrella")
-API_PARAM(BETA, .name = "beta", .type = API_T_NUMBER, .where = API_IN_ALL, .lo = AP_BETA_MIN,
+API_PARAM(BETA, .name = "beta", .type = API_T_BETA, .where = API_IN_ALL, .lo = AP_BETA_MIN,
           .hi = INFINITY, .def = "0", .metavar = "B",
-          .help = "weight of the stretch term [G 3.1]; 0 gives floater")
+          .help = "weight of the stretch term [G 3.1]; 0 gives floater. A list solves each "
+                  "(a sweep) and answers the best grid; auto searches beta (and the field) for "
+                  "the best grid")
 API_PARAM(CLAMP_FACTOR, .name = "clamp_factor", .type = API_T_NUMBER, .where = API_IN_ALL,
           .lo = AP_CLAMP_FACTOR_MIN, .lo_open = true, .hi = AP_CLAMP_FACTOR_MAX, .def = "0.9",
           .metavar = "K", .help = "kappa: clamped uses beta_eff = min(beta, kappa beta_max) [N]")

@@ -100,6 +100,11 @@ void api_param_describe(int id, struct api_buf *b)
     case API_T_FIELD:
         api_buf_puts(b, "one of " API_FIELD_SPEC_FORMS);
         break;
+    case API_T_BETA:
+        bound_text(b, p);
+        api_buf_printf(b, ", a list of at most %d such numbers \"b1,b2,...\", or \"auto\"",
+                       API_SWEEP_MAX);
+        break;
     default:
         api_buf_puts(b, "text");
         break;
@@ -201,6 +206,35 @@ static bool parse_vec3(const char *s, double v[3])
     return v[0] != 0 || v[1] != 0 || v[2] != 0;
 }
 
+/* "auto", a number, or "b1,b2,...": comma-separated numbers in bounds. */
+static bool parse_beta(const struct api_param *p, const char *s, struct api_value *x)
+{
+    x->flag = !strcmp(s, "auto");
+    x->list = NULL;
+    x->nlist = 0;
+    if (x->flag)
+        return true;
+    if (!strchr(s, ','))
+        return parse_number(p, s, &x->num);
+    double *list = malloc(API_SWEEP_MAX * sizeof *list);
+    int n = 0;
+    for (const char *q = s; list && *q; n++) {
+        char *end;
+        double b = strtod(q, &end);
+        if (n == API_SWEEP_MAX || end == q || (*end && *end != ',') || !in_bounds(p, b) ||
+            (*end == ',' && !end[1]))
+            break;
+        list[n] = b;
+        q = *end ? end + 1 : end;
+        if (!*q) {
+            x->list = list, x->nlist = n + 1, x->num = list[0];
+            return true;
+        }
+    }
+    free(list);
+    return false;
+}
+
 static bool parse_enum(const struct api_param *p, const char *s, int *out)
 {
     for (int i = 0; p->choices[i]; i++) {
@@ -293,6 +327,11 @@ bool api_param_parse_text(int id, const char *text, struct api_value *v, struct 
         ok = parse_bool(text, &x.flag);
         x.num = NAN;
         break;
+    case API_T_BETA:
+        ok = parse_beta(p, text, &x);
+        if (ok)
+            free(v->list); /* the new value replaces the old list */
+        break;
     default: /* text and data parameters keep their bytes; a generator is checked first */
         if (p->type == API_T_FIELD && !api_field_spec_parse(text, &(struct ap_field_spec){0}, err))
             return false;
@@ -334,6 +373,33 @@ static bool json_vec3(const cJSON *j, double v[3])
         v[k] = e->valuedouble;
     }
     return v[0] != 0 || v[1] != 0 || v[2] != 0;
+}
+
+/* A number, "auto", or an array of 1..API_SWEEP_MAX numbers in bounds. */
+static bool json_beta(const struct api_param *p, const cJSON *j, struct api_value *x)
+{
+    x->flag = cJSON_IsString(j) && !strcmp(j->valuestring, "auto");
+    x->list = NULL;
+    x->nlist = 0;
+    if (x->flag || cJSON_IsNumber(j)) {
+        x->num = cJSON_IsNumber(j) ? j->valuedouble : 0;
+        return x->flag || in_bounds(p, x->num);
+    }
+    int n = cJSON_IsArray(j) ? cJSON_GetArraySize(j) : 0;
+    if (n < 1 || n > API_SWEEP_MAX || !(x->list = malloc((size_t)n * sizeof *x->list)))
+        return false;
+    const cJSON *e = j->child;
+    for (int k = 0; k < n; k++, e = e->next) {
+        if (!cJSON_IsNumber(e) || !in_bounds(p, e->valuedouble)) {
+            free(x->list);
+            x->list = NULL;
+            return false;
+        }
+        x->list[k] = e->valuedouble;
+    }
+    x->nlist = n;
+    x->num = x->list[0];
+    return true;
 }
 
 /* true / false, or {"weight": W} with W a finite number > 0 (soft). */
@@ -379,6 +445,8 @@ static bool parse_json_typed(const struct api_param *p, const cJSON *j, struct a
         return cJSON_IsString(j) ? parse_ids4(j->valuestring, x->ids) : json_ints(j, 4, x->ids);
     case API_T_SMOOTH:
         return json_smooth(j, x);
+    case API_T_BETA:
+        return json_beta(p, j, x);
     default:
         return false;
     }
@@ -406,6 +474,8 @@ bool api_param_parse_json(int id, const cJSON *j, struct api_value *v, struct ap
         cJSON_free(shown);
         return false;
     }
+    if (v->list != x.list)
+        free(v->list); /* a BETA list replaced */
     x.set = true;
     *v = x;
     return true;
@@ -431,6 +501,9 @@ void api_values_free(struct api_value v[API_P_COUNT])
     for (int id = 0; id < API_P_COUNT; id++) {
         free(v[id].text);
         v[id].text = NULL;
+        free(v[id].list);
+        v[id].list = NULL;
+        v[id].nlist = 0;
         v[id].len = 0;
         v[id].set = false;
     }

@@ -41,6 +41,9 @@ enum api_param_type {
     API_T_FIELD,   /* a field generator "NAME[:ARGS]" (api/field_spec.h); JSON: the text or
                       {"generator": NAME, ...} */
     API_T_SMOOTH,  /* a boolean; JSON: true/false or {"weight": W}, W > 0 (num; NaN if none) */
+    API_T_BETA,    /* a number within the bounds (num), a list "b1,b2,..." of at most
+                      API_SWEEP_MAX (list, nlist), or "auto" (flag); JSON: a number, an
+                      array of numbers or "auto" */
     API_T_MESH,    /* data: the mesh (JSON: an object; a part; the CLI's operand) */
     API_T_OBJ,     /* data: OBJ text in a JSON string */
     API_T_VECTORS, /* data: one [x, y, z] per face (JSON array, or text lines) */
@@ -76,9 +79,14 @@ struct api_value {
     bool flag;     /* BOOL */
     int ids[4];    /* GRID: ids[0] x ids[1]; IDS4 */
     double vec[3]; /* VEC3 */
-    char *text;    /* TEXT, and the raw text of data parameters */
-    size_t len;    /* of text */
+    double *list;  /* BETA: a sweep's values (owned), nlist of them; NULL otherwise */
+    int nlist;
+    char *text; /* TEXT, and the raw text of data parameters */
+    size_t len; /* of text */
 };
+
+/* The most values a β sweep takes (each is a solve). */
+#define API_SWEEP_MAX 32
 
 /* The row named name (or its alias, on the HTTP forms) that interface
  * `where` accepts, or -1. The CLI's dashed spelling is accepted everywhere

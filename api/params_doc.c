@@ -64,7 +64,7 @@ void api_params_cli_help(struct api_buf *out)
         struct api_buf line;
         api_buf_init(&line);
         api_buf_puts(&line, p->help);
-        if (p->type == API_T_NUMBER || p->type == API_T_INT) {
+        if (p->type == API_T_NUMBER || p->type == API_T_INT || p->type == API_T_BETA) {
             api_buf_puts(&line, "; ");
             api_param_describe(id, &line);
         }
@@ -95,6 +95,9 @@ static void text_schema(struct api_buf *b, const struct api_param *p)
     switch (p->type) {
     case API_T_INT:
         api_buf_puts(b, "\"type\":\"string\",\"pattern\":\"^[0-9]+$\"");
+        break;
+    case API_T_BETA:
+        api_buf_puts(b, "\"type\":\"string\",\"pattern\":\"^(auto|[-+0-9.eE]+(,[-+0-9.eE]+)*)$\"");
         break;
     case API_T_VEC3:
         api_buf_puts(b, "\"type\":\"string\",\"pattern\":\"^[^,]+,[^,]+,[^,]+$\"");

@@ -11,6 +11,7 @@
 
 #include "api/mesh_io.h"
 #include "api/output.h"
+#include "api/sweep.h"
 
 const char api_ctype_json[] = "application/json";
 const char api_ctype_problem[] = "application/problem+json";
@@ -88,26 +89,9 @@ bool api_request_from_body(struct api_request *r, enum api_body_kind kind, char 
     return ok;
 }
 
-/* The approximation figures of the grid [issue 10]: the reference (samples
- * and BVH of the input mesh) and one full measurement. */
-static enum ap_status measure_grid(struct api_solution *s, struct ap_error *core)
-{
-    struct ap_approx_ref *ref = NULL;
-    double t0 = now_seconds();
-    enum ap_status st = ap_approx_ref_build(&s->mesh, AP_APPROX_SAMPLES, AP_APPROX_COARSE_SAMPLES,
-                                            AP_APPROX_SEED, &ref, core);
-    if (st == AP_OK)
-        st = ap_approx_measure(ref, &s->res.grid, AP_APPROX_FULL, &s->approx, NULL, core);
-    ap_approx_ref_free(ref);
-    s->has_approx = st == AP_OK;
-    s->approx_ms = 1e3 * (now_seconds() - t0);
-    return st;
-}
-
 bool api_solve(struct api_request *r, const struct api_limits *lim, const struct ap_exec *exec,
                struct api_solution *s, struct api_error *err)
 {
-    struct ap_error core;
     memset(s, 0, sizeof *s);
     if (!api_request_finish(r, lim, err) || !api_field_prepare(r, &s->field, err))
         return false;
@@ -115,15 +99,11 @@ bool api_solve(struct api_request *r, const struct api_limits *lim, const struct
     r->opts.exec = exec;
     double t0 = now_seconds();
     s->ran = true;
-    enum ap_status st = ap_parameterize(&s->mesh, &r->opts, &s->res, &core);
+    bool ok = api_sweep_solve(r, s, err);
     s->solve_seconds = now_seconds() - t0;
-    if (st == AP_OK && s->res.grid.rows > 0)
-        st = measure_grid(s, &core);
-    if (st != AP_OK) {
+    if (!ok)
         api_solution_free(s);
-        return api_fail_core(err, &core);
-    }
-    return true;
+    return ok;
 }
 
 void api_solution_free(struct api_solution *s)

@@ -15,6 +15,7 @@
 #include "api/field_stage.h"
 #include "api/part.h"
 #include "api/request.h"
+#include "api/sweep.h"
 #include "core/exec.h"
 #include "core/approx.h"
 
@@ -35,8 +36,9 @@ struct api_solution {
     bool has_approx;         /* with a grid: how well it approximates the mesh */
     struct ap_approx approx; /* core/approx.h, relative to the bbox diagonal */
     double approx_ms;
-    double solve_seconds; /* wall time of the core */
-    bool ran;             /* the core was called */
+    struct api_sweep sweep; /* a β list or auto: every candidate (api/sweep.h) */
+    double solve_seconds;   /* wall time of the core */
+    bool ran;               /* the core was called */
 };
 
 /* Fills r from a body of the given kind, then the query parameters (later

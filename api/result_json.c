@@ -13,6 +13,7 @@
 #include "api/result_json.h"
 
 #include <limits.h>
+#include <math.h>
 #include <stdint.h>
 
 static void key(struct api_buf *b, const char *k) /* ,"k": */
@@ -236,6 +237,57 @@ static void field(struct api_buf *out, const struct api_document *d, size_t nf)
     key(out, "}");
 }
 
+static void approx_figures(struct api_buf *out, const struct ap_approx *a)
+{
+    num(out, "{\"rms\":", a->rms);
+    num(out, ",\"max\":", a->max);
+    num(out, ",\"rms_back\":", a->rms_back); /* NaN for a coarse step -> null */
+    num(out, ",\"max_back\":", a->max_back);
+    key(out, "}");
+}
+
+/* Every candidate of a β sweep or of the auto search, in order. */
+static void sweep(struct api_buf *out, const struct api_sweep *sw)
+{
+    if (!sw || sw->n == 0) {
+        key(out, ",\"sweep\":null");
+        return;
+    }
+    key(out, ",\"sweep\":[");
+    for (int i = 0; i < sw->n; i++) {
+        const struct api_sweep_entry *e = &sw->e[i];
+        num(out, i ? ",{\"beta\":" : "{\"beta\":", e->beta);
+        num(out, ",\"quantile\":", e->quantile);
+        key(out, e->coarse ? ",\"coarse\":true" : ",\"coarse\":false");
+        key(out, ",\"approximation\":");
+        approx_figures(out, &e->approx);
+        integer(out, ",\"clamped\":", e->clamped);
+        integer(out, ",\"flipped\":", e->flipped);
+        num(out, ",\"along_field\":", e->along_field);
+        key(out, i == sw->best ? ",\"best\":true}" : ",\"best\":false}");
+    }
+    key(out, "]");
+}
+
+/* What beta=auto chose; null otherwise. */
+static void automatic(struct api_buf *out, const struct api_sweep *sw)
+{
+    if (!sw || !sw->automatic) {
+        key(out, ",\"auto\":null");
+        return;
+    }
+    const struct api_sweep_entry *b = &sw->e[sw->best];
+    num(out, ",\"auto\":{\"beta\":", b->beta);
+    key(out, sw->error_field ? ",\"field\":\"error\"" : ",\"field\":\"request\"");
+    num(out, ",\"quantile\":", b->quantile);
+    num(out, ",\"ramp\":", b->ramp);
+    num(out, ",\"rms\":", b->approx.rms);
+    num(out, ",\"iso_rms\":", sw->iso_rms);
+    num(out, ",\"ratio\":", sw->iso_rms > 0 ? b->approx.rms / sw->iso_rms : NAN);
+    integer(out, ",\"evaluations\":", sw->n);
+    key(out, "}");
+}
+
 static void solver_grid(struct api_buf *out, const struct ap_result *res, size_t ns)
 {
     key(out, ",\"solver\":{\"name\":");
@@ -268,6 +320,7 @@ static void timing(struct api_buf *out, const struct api_document *d)
     double field_ms = d->field && d->field->present ? d->field->ms : 0.0;
     num(out, ",\"field\":", field_ms);
     num(out, ",\"approximation\":", d->approx ? d->approx_ms : 0.0);
+    num(out, ",\"sweep\":", d->sweep && d->sweep->n > 0 ? d->sweep->ms : 0.0);
     num(out, ",\"total\":", t->total + field_ms + (d->approx ? d->approx_ms : 0.0));
 }
 
@@ -283,6 +336,8 @@ void api_result_json(const struct api_document *d, struct api_buf *out)
     field(out, d, res->nf > 0 ? (size_t)res->nf : 0);
     solver_grid(out, res, ns);
     approximation(out, d->approx);
+    sweep(out, d->sweep);
+    automatic(out, d->sweep);
     timing(out, d);
     api_buf_puts(out, "}}\n");
 }

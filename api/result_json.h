@@ -9,6 +9,7 @@
 
 #include "api/buf.h"
 #include "api/field_stage.h"
+#include "api/sweep.h"
 #include "core/approx.h"
 #include "core/ap.h"
 
@@ -21,6 +22,7 @@ struct api_document {
     bool per_vertex;                    /* add the per-vertex β arrays */
     const struct api_field_used *field; /* the direction field; NULL or !present: none */
     bool field_vectors;                 /* add the field's per-face vectors */
+    const struct api_sweep *sweep;      /* NULL or n == 0: a single β */
 };
 
 void api_result_json(const struct api_document *d, struct api_buf *out);

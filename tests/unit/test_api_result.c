@@ -106,17 +106,17 @@ static void test_document(void)
     struct api_buf b;
     api_buf_init(&b);
     struct ap_approx ax = {1e-3, 2e-3, 3e-3, 4e-3};
-    struct api_document d = {&res, &ax, 1.5, true, NULL, false};
+    struct api_document d = {&res, &ax, 1.5, true, NULL, false, NULL};
     api_result_json(&d, &b);
     cJSON *j = cJSON_Parse(b.data);
     CHECK(j != NULL, "document is not JSON");
     if (!j)
         goto cleanup;
     static const char *const top[] = {
-        "scheme", "beta",     "clamp_factor", "mesh",          "corners",
-        "uv",     "beta_max", "beta_eff",     "validity",      "distortion",
-        "field",  "solver",   "grid",         "approximation", "timing_ms"};
-    check_order(j, top, 15, "document");
+        "scheme",   "beta",          "clamp_factor", "mesh",       "corners",  "uv",
+        "beta_max", "beta_eff",      "validity",     "distortion", "field",    "solver",
+        "grid",     "approximation", "sweep",        "auto",       "timing_ms"};
+    check_order(j, top, 17, "document");
     CHECK(cJSON_IsString(get(j, "scheme")) && strcmp(get(j, "scheme")->valuestring, "clamped") == 0,
           "scheme");
     CHECK(same(get(j, "beta"), 4) && same(get(j, "clamp_factor"), 0.9), "beta, clamp_factor");
@@ -196,8 +196,8 @@ static void test_document(void)
     for (const cJSON *e = get(g, "faces") ? get(g, "faces")->child : NULL; e; e = e->next, i++)
         CHECK(same(e, res.grid.face[i]), "grid face %d", i);
     static const char *const tk[] = {"validate", "weights",       "solve", "remesh",
-                                     "field",    "approximation", "total"};
-    check_order(get(j, "timing_ms"), tk, 7, "timing_ms");
+                                     "field",    "approximation", "sweep", "total"};
+    check_order(get(j, "timing_ms"), tk, 8, "timing_ms");
     static const char *const ak[] = {"rms", "max", "rms_back", "max_back", "relative_to"};
     check_order(get(j, "approximation"), ak, 5, "approximation");
     CHECK(get(get(j, "approximation"), "max_back")->valuedouble == 4e-3 &&
@@ -235,7 +235,7 @@ static void test_no_grid_no_field(void)
         return;
     struct api_buf b;
     api_buf_init(&b);
-    struct api_document d = {&res, NULL, 0, false, NULL, false};
+    struct api_document d = {&res, NULL, 0, false, NULL, false, NULL};
     api_result_json(&d, &b);
     cJSON *j = cJSON_Parse(b.data);
     CHECK(j != NULL, "not JSON");
