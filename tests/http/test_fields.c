@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "tests/support/http_client.h"
+#include "tests/support/http_docs.h"
 #include "tests/support/testlib.h"
 
 static struct http_daemon D;
@@ -20,45 +21,14 @@ static size_t obj_len;
 
 static bool setup(void)
 {
-    static bool done;
-    if (done)
-        return D.port > 0;
-    done = true;
-    obj = http_read_file("examples/patch.obj", &obj_len);
-    return obj && http_daemon_start(&D, NULL);
+    return http_example_setup(&D, &obj, &obj_len);
 }
 
 /* The document without timing_ms (which differs run to run). */
-static char *strip_timing(const char *json)
-{
-    cJSON *j = json ? cJSON_Parse(json) : NULL;
-    if (!j)
-        return NULL;
-    cJSON_DeleteItemFromObjectCaseSensitive(j, "timing_ms");
-    char *s = cJSON_PrintUnformatted(j);
-    cJSON_Delete(j);
-    return s;
-}
-
-static char *cli_document(const char *args)
-{
-    char cmd[768], path[64];
-    snprintf(path, sizeof path, "/tmp/anisoparam-fields-%d.json", (int)getpid());
-    snprintf(cmd, sizeof cmd, "%s/anisoparam %s --out-json %s examples/patch.obj", test_build_dir(),
-             args, path);
-    int st = system(cmd);
-    char *text =
-        st != -1 && WIFEXITED(st) && WEXITSTATUS(st) == 0 ? http_read_file(path, NULL) : NULL;
-    remove(path);
-    char *doc = strip_timing(text);
-    free(text);
-    return doc;
-}
-
 static void test_generated_field_as_cli(void)
 {
     CHECK(setup(), "daemon");
-    char *cli = cli_document("--field feature:0.8 --beta 20 --grid 8x8");
+    char *cli = http_cli_document("--field feature:0.8 --beta 20 --grid 8x8", "examples/patch.obj");
     CHECK(cli != NULL, "CLI run");
     struct http_resp r[3];
     /* 1. query string with a raw OBJ body */
@@ -91,7 +61,7 @@ static void test_generated_field_as_cli(void)
     http_do(&D, &q3, &r[2]);
     static const char *const form[] = {"query", "multipart", "JSON"};
     for (int i = 0; i < 3; i++) {
-        char *got = r[i].status == 200 ? strip_timing(r[i].body) : NULL;
+        char *got = r[i].status == 200 ? http_doc_without_timing(r[i].body) : NULL;
         CHECK(got && cli && strcmp(got, cli) == 0, "%s: status %ld, differs from the CLI", form[i],
               r[i].status);
         free(got);

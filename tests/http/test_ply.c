@@ -14,6 +14,7 @@
 
 #include "api/mesh_io.h"
 #include "tests/support/http_client.h"
+#include "tests/support/http_docs.h"
 #include "tests/support/testlib.h"
 
 static struct http_daemon D;
@@ -41,15 +42,6 @@ static bool setup(void)
     return !ply.failed && memchr(ply.data, 0, ply.len) && http_daemon_start(&D, NULL);
 }
 
-static char *without_timing(const char *json)
-{
-    cJSON *j = json ? cJSON_Parse(json) : NULL;
-    cJSON_DeleteItemFromObjectCaseSensitive(j, "timing_ms");
-    char *s = j ? cJSON_PrintUnformatted(j) : NULL;
-    cJSON_Delete(j);
-    return s;
-}
-
 static void test_ply_in(void)
 {
     CHECK(setup(), "daemon and a binary PLY with NUL bytes");
@@ -68,7 +60,8 @@ static void test_ply_in(void)
     http_do(&D, &qo, &a);
     http_do(&D, &qp, &b);
     http_do(&D, &qm, &c);
-    char *da = without_timing(a.body), *db = without_timing(b.body), *dc = without_timing(c.body);
+    char *da = http_doc_without_timing(a.body), *db = http_doc_without_timing(b.body),
+         *dc = http_doc_without_timing(c.body);
     CHECK(a.status == 200 && b.status == 200 && c.status == 200, "%ld %ld %ld", a.status, b.status,
           c.status);
     CHECK(da && db && !strcmp(da, db), "PLY body and OBJ body give different documents");

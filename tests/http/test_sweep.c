@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "tests/support/http_client.h"
+#include "tests/support/http_docs.h"
 #include "tests/support/testlib.h"
 
 static struct http_daemon D;
@@ -20,41 +21,15 @@ static size_t obj_len;
 
 static bool setup(void)
 {
-    static bool done;
-    if (done)
-        return D.port > 0;
-    done = true;
-    obj = http_read_file("examples/patch.obj", &obj_len);
-    return obj && http_daemon_start(&D, NULL);
-}
-
-static char *strip_timing(const char *json)
-{
-    cJSON *j = json ? cJSON_Parse(json) : NULL;
-    cJSON_DeleteItemFromObjectCaseSensitive(j, "timing_ms");
-    char *s = j ? cJSON_PrintUnformatted(j) : NULL;
-    cJSON_Delete(j);
-    return s;
-}
-
-static char *cli_document(const char *beta)
-{
-    char cmd[512], path[64];
-    snprintf(path, sizeof path, "/tmp/anisoparam-sweep-%d.json", (int)getpid());
-    snprintf(cmd, sizeof cmd, "%s/anisoparam --beta %s --grid 10x10 --out-json %s %s",
-             test_build_dir(), beta, path, "examples/patch.obj");
-    int st = system(cmd);
-    char *text = st == 0 ? http_read_file(path, NULL) : NULL;
-    remove(path);
-    char *doc = strip_timing(text);
-    free(text);
-    return doc;
+    return http_example_setup(&D, &obj, &obj_len);
 }
 
 /* beta as the three forms spell it: query and field text, and JSON. */
 static void check_forms(const char *text, const char *json)
 {
-    char *cli = cli_document(text);
+    char args[64];
+    snprintf(args, sizeof args, "--beta %s --grid 10x10", text);
+    char *cli = http_cli_document(args, "examples/patch.obj");
     CHECK(cli != NULL, "CLI --beta %s", text);
     char path[128], body[128];
     struct http_resp r[3];
@@ -73,7 +48,7 @@ static void check_forms(const char *text, const char *json)
     http_do(&D, &q3, &r[2]);
     static const char *const form[] = {"query", "multipart field", "JSON params part"};
     for (int i = 0; i < 3; i++) {
-        char *got = r[i].status == 200 ? strip_timing(r[i].body) : NULL;
+        char *got = r[i].status == 200 ? http_doc_without_timing(r[i].body) : NULL;
         CHECK(got && cli && !strcmp(got, cli), "beta %s, %s: status %ld, differs from the CLI",
               text, form[i], r[i].status);
         free(got);
