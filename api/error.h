@@ -38,6 +38,8 @@ enum api_code {
     API_CODE_MALFORMED_JSON_MESH,  /* 400: valid JSON, but not a mesh */
     API_CODE_FILE_UNREADABLE,      /* CLI only: an input file cannot be read */
     API_CODE_FILE_UNWRITABLE,      /* CLI only: an output file cannot be written */
+    API_CODE_MALFORMED_PLY,        /* 400 (PLY header or data) */
+    API_CODE_MALFORMED_ENCODING,   /* 400: a gzip/deflate body that does not decode */
     API_CODE_COUNT
 };
 

@@ -89,8 +89,7 @@ static bool describe(const struct ap_mesh *m, struct api_field_used *f, struct a
         f->rep.constrained++;
         f->rep.constrained_null += v[0] == 0 && v[1] == 0 && v[2] == 0;
     }
-    if (ap_field_energy(m, f->h, &f->rep.energy_before, &core) != AP_OK ||
-        ap_field_singularities(m, f->h, &f->rep.singular, &core) != AP_OK)
+    if (ap_field_measure(m, f->h, &f->rep.energy_before, &f->rep.singular, &core) != AP_OK)
         return api_fail_core(err, &core);
     f->rep.energy_after = f->rep.energy_before;
     return true;
@@ -125,6 +124,25 @@ static bool build(struct api_request *r, struct api_field_used *f, struct api_er
     if (want_smooth ? !smooth(r, &m, f, err) : !describe(&m, f, err))
         return false;
     return scale(&m, f, err);
+}
+
+bool api_field_adopt(struct api_field_used *f, const struct ap_mesh *m, const double *h,
+                     const char *generator, struct api_error *err)
+{
+    api_field_used_free(f);
+    f->scale = 1.0;
+    f->weight = NAN;
+    if (!(f->h_owned = new_field(m->nf, err)))
+        return false;
+    memcpy(f->h_owned, h, 3 * (size_t)m->nf * sizeof *h);
+    f->h = f->h_owned;
+    f->generator = generator;
+    f->present = true;
+    if (!describe(m, f, err)) {
+        api_field_used_free(f);
+        return false;
+    }
+    return true;
 }
 
 bool api_field_prepare(struct api_request *r, struct api_field_used *f, struct api_error *err)

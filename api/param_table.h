@@ -11,9 +11,11 @@ API_PARAM(SCHEME, .name = "scheme", .type = API_T_ENUM, .where = API_IN_ALL,
           .help = "clamped: [G 3.2], beta clamped per vertex, bijective; anisotropic: [G 3.1] "
                   "unclamped, may flip; conservative: split corners only; floater: [G eq. 3]; "
                   "floater1997: Floater's average; uniform: the umbrella")
-API_PARAM(BETA, .name = "beta", .type = API_T_NUMBER, .where = API_IN_ALL, .lo = AP_BETA_MIN,
+API_PARAM(BETA, .name = "beta", .type = API_T_BETA, .where = API_IN_ALL, .lo = AP_BETA_MIN,
           .hi = INFINITY, .def = "0", .metavar = "B",
-          .help = "weight of the stretch term [G 3.1]; 0 gives floater")
+          .help = "weight of the stretch term [G 3.1]; 0 gives floater. A list solves each "
+                  "(a sweep) and answers the best grid; auto searches beta (and the field) for "
+                  "the best grid")
 API_PARAM(CLAMP_FACTOR, .name = "clamp_factor", .type = API_T_NUMBER, .where = API_IN_ALL,
           .lo = AP_CLAMP_FACTOR_MIN, .lo_open = true, .hi = AP_CLAMP_FACTOR_MAX, .def = "0.9",
           .metavar = "K", .help = "kappa: clamped uses beta_eff = min(beta, kappa beta_max) [N]")
@@ -71,10 +73,16 @@ API_PARAM(PICTURE_VIEW, .name = "picture_view", .alias = "view", .type = API_T_V
           .where = API_IN_ALL, .metavar = "x,y,z",
           .help = "texture and field pictures: the direction towards the eye (default: the one of "
                   "least area foreshortening)")
+API_PARAM(FORMAT, .name = "format", .type = API_T_ENUM, .where = API_IN_QUERY,
+          .choices = api_format_names, .metavar = "NAME",
+          .help = "the media type to answer in, instead of the Accept header: json, obj, ply "
+                  "(model/x-ply), svg, png, text")
 API_PARAM(OUT_JSON, .name = "out_json", .type = API_T_TEXT, .where = API_IN_CLI, .metavar = "FILE",
           .help = "write the JSON document here (default: standard output)")
 API_PARAM(OUT_OBJ, .name = "out_obj", .type = API_T_TEXT, .where = API_IN_CLI, .metavar = "FILE",
           .help = "write the input mesh with its UVs (vt lines, f v/vt)")
+API_PARAM(OUT_PLY, .name = "out_ply", .type = API_T_TEXT, .where = API_IN_CLI, .metavar = "FILE",
+          .help = "write the input mesh with its UVs as binary PLY (u, v vertex properties)")
 API_PARAM(OUT_GRID_OBJ, .name = "out_grid_obj", .type = API_T_TEXT, .where = API_IN_CLI,
           .metavar = "FILE", .help = "write the remeshed grid as an OBJ quad mesh (needs --grid)")
 API_PARAM(OUT_FIELD, .name = "out_field", .type = API_T_TEXT, .where = API_IN_CLI,

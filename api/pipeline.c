@@ -11,6 +11,7 @@
 
 #include "api/mesh_io.h"
 #include "api/output.h"
+#include "api/sweep.h"
 
 const char api_ctype_json[] = "application/json";
 const char api_ctype_problem[] = "application/problem+json";
@@ -88,42 +89,21 @@ bool api_request_from_body(struct api_request *r, enum api_body_kind kind, char 
     return ok;
 }
 
-/* The approximation figures of the grid [issue 10]: the reference (samples
- * and BVH of the input mesh) and one full measurement. */
-static enum ap_status measure_grid(struct api_solution *s, struct ap_error *core)
+bool api_solve(struct api_request *r, const struct api_limits *lim, const struct ap_exec *exec,
+               struct api_solution *s, struct api_error *err)
 {
-    struct ap_approx_ref *ref = NULL;
-    double t0 = now_seconds();
-    enum ap_status st = ap_approx_ref_build(&s->mesh, AP_APPROX_SAMPLES, AP_APPROX_COARSE_SAMPLES,
-                                            AP_APPROX_SEED, &ref, core);
-    if (st == AP_OK)
-        st =
-            ap_approx_measure(ref, &s->res.grid, s->res.uv, AP_APPROX_FULL, &s->approx, NULL, core);
-    ap_approx_ref_free(ref);
-    s->has_approx = st == AP_OK;
-    s->approx_ms = 1e3 * (now_seconds() - t0);
-    return st;
-}
-
-bool api_solve(struct api_request *r, const struct api_limits *lim, struct api_solution *s,
-               struct api_error *err)
-{
-    struct ap_error core;
     memset(s, 0, sizeof *s);
     if (!api_request_finish(r, lim, err) || !api_field_prepare(r, &s->field, err))
         return false;
     s->mesh = api_mesh_view(&r->mesh);
+    r->opts.exec = exec;
     double t0 = now_seconds();
     s->ran = true;
-    enum ap_status st = ap_parameterize(&s->mesh, &r->opts, &s->res, &core);
+    bool ok = api_sweep_solve(r, s, err);
     s->solve_seconds = now_seconds() - t0;
-    if (st == AP_OK && s->res.grid.rows > 0)
-        st = measure_grid(s, &core);
-    if (st != AP_OK) {
+    if (!ok)
         api_solution_free(s);
-        return api_fail_core(err, &core);
-    }
-    return true;
+    return ok;
 }
 
 void api_solution_free(struct api_solution *s)
@@ -162,7 +142,7 @@ static bool run_steps(struct api_job *j, struct api_request *r, struct api_solut
         a->vertices = r->mesh.nv;
     if (!ok || !api_output_check(j->format, r, err))
         return false;
-    ok = api_solve(r, &j->limits, s, err);
+    ok = api_solve(r, &j->limits, j->exec, s, err);
     a->solved = s->ran;
     a->solve_seconds = s->solve_seconds;
     if (!ok)

@@ -105,6 +105,18 @@ bool ap_scheme_is_anisotropic(enum ap_scheme s);
 #define AP_CLAMP_FACTOR_MAX     1.0
 #define AP_GRID_MIN             2 /* rows and columns of a grid, or 0 for none */
 
+/* Which linear solver runs. AUTO picks by size (docs/PERF.md); the others
+ * force one path, for tests and benchmarks. */
+enum ap_solver_choice {
+    AP_SOLVER_AUTO = 0,
+    AP_SOLVER_KLU,     /* sparse LU, AMD ordering */
+    AP_SOLVER_UMFPACK, /* multifrontal LU, AMD ordering */
+    AP_SOLVER_AMG,     /* BiCGStab with a classical AMG V-cycle */
+    AP_SOLVER_CHOICE_COUNT
+};
+
+struct ap_exec; /* core/exec.h: threads the caller lends the core */
+
 struct ap_options {
     enum ap_scheme scheme;
     double beta;              /* >= 0 */
@@ -113,10 +125,12 @@ struct ap_options {
     bool has_corners;
     int corners[4];           /* boundary vertex ids in loop order */
     int grid_rows, grid_cols; /* remeshed grid size; 0 = no grid */
+    enum ap_solver_choice solver;
+    const struct ap_exec *exec; /* borrowed; NULL = serial */
 };
 
 /* Fills o with the defaults: clamped, beta 0, kappa 0.9, no field, default
- * corners, no grid. */
+ * corners, no grid, automatic solver, serial. */
 void ap_options_init(struct ap_options *o);
 
 /* The one range check of the options (scheme, beta, kappa, grid, finite
@@ -179,8 +193,9 @@ struct ap_result {
     int negative_weights; /* interior vertices with some alpha <= 0 */
     struct ap_validity validity;
     struct ap_distortion distortion;
-    const char *solver_name; /* static string */
+    const char *solver_name; /* static string: the solver that ran */
     double residual;         /* relative residual ||Ax-b||/||b||, worst of u, v */
+    int solver_iterations;   /* Krylov iterations, worst of u, v; 0 for a direct solve */
     struct ap_grid grid;     /* rows == 0 when no grid was asked for */
     struct ap_timing ms;
 };

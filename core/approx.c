@@ -466,9 +466,11 @@ static enum ap_status measure(const struct pass *ps, bool full, int want, struct
     struct ap_importance imp = {1, ref->bvh.ntri, NULL};
     struct tally f = {0, 0}, b = {0, 0};
     struct ap_sampler sp;
-    int n = sample_count(ps, want);
+    /* coarse: the same points of M for every grid, so that a search compares
+     * its candidates on common points; full: where the error is */
+    int n = full ? sample_count(ps, want) : want;
     bool pair = full && ps->uv && uv_one_to_one(ps);
-    if (ps->uv) {
+    if (full && ps->uv) {
         enum ap_status st = importance_build(ps, n, &imp, err);
         if (st != AP_OK)
             return st;

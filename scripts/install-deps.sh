@@ -4,18 +4,20 @@
 #   scripts/install-deps.sh            build + tests (+ nginx for the scale-out test,
 #                                      Chromium for the viewer's browser test)
 #   scripts/install-deps.sh --build    build only (the Dockerfile's build stage)
-#   scripts/install-deps.sh --bench    also the load generator for `make bench`
+#   scripts/install-deps.sh --bench    also the load generator and CGAL (the reference
+#                                      point) for `make bench`
 set -eu
 
 # libjs-three: three.js, embedded in the daemon at build time for the web
 # viewer (server/static_files.c); the runtime needs nothing of it. cairo draws
-# the pictures (api/picture*.c).
-BUILD_PKGS="build-essential pkg-config libsuitesparse-dev libopenblas-dev libmicrohttpd-dev libcjson-dev libcairo2-dev libjs-three"
+# the pictures (api/picture*.c). zlib: gzip request and response bodies
+# (api/gzip.c).
+BUILD_PKGS="build-essential pkg-config libsuitesparse-dev libopenblas-dev libmicrohttpd-dev libcjson-dev libcairo2-dev libjs-three zlib1g-dev"
 # chromium: the viewer's browser test (tests/scripts/browser.sh), which also
 # needs Node.js >= 20 and npm (playwright-core comes from npm, pinned);
 # libexpat1-dev reads the SVG pictures back in the tests.
 TEST_PKGS="libcurl4-openssl-dev curl nginx-light libexpat1-dev chromium"
-BENCH_PKGS="wrk"
+BENCH_PKGS="wrk libcgal-dev libeigen3-dev libgmp-dev libmpfr-dev"
 
 case "${1:-}" in
 --build) PKGS="$BUILD_PKGS" ;;

@@ -37,7 +37,7 @@ static void test_output_negotiation(void)
     for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
         struct api_error e;
         memset(&e, 0, sizeof e);
-        int f = api_output_negotiate(t[i].output, t[i].accept, &e);
+        int f = api_output_negotiate(t[i].output, -1, t[i].accept, &e);
         if (!t[i].what) {
             CHECK(f < 0 && e.code == API_CODE_NOT_ACCEPTABLE, "case %zu: got %d", i, f);
             continue;
@@ -87,7 +87,7 @@ static void test_every_row_renders(void)
     struct api_error e;
     api_request_init(&r);
     CHECK(api_request_from_json(&r, body, strlen(body), &e), "%s", e.detail);
-    CHECK(api_solve(&r, NULL, &s, &e), "%s", e.detail);
+    CHECK(api_solve(&r, NULL, NULL, &s, &e), "%s", e.detail);
     for (int f = 0; f < api_output_format_count; f++) {
         struct api_buf b;
         api_buf_init(&b);

@@ -210,9 +210,12 @@ static void check_linear_reproduction(int nx, int ny, double jitter)
         worst = fmax(worst, fabs(fx.uv[2 * v] - fx.xyz[3 * v]));
         worst = fmax(worst, fabs(fx.uv[2 * v + 1] - fx.xyz[3 * v + 1]));
     }
-    CHECK(worst < 1e-10, "interior not reproduced (%s): max error %g",
-          ap_solver_name(fx.t.n_interior), worst);
-    CHECK(res >= 0.0 && res < 1e-12, "residual %g", res);
+    /* direct solvers: round-off; the AMG path: its stopping rule aims at
+     * 1e-9 and promises 1e-8 (docs/PERF.md) */
+    const char *name = ap_solver_name(fx.t.n_interior);
+    double bound = strstr(name, "AMG") ? 1e-8 : 1e-10;
+    CHECK(worst < bound, "interior not reproduced (%s): max error %g", name, worst);
+    CHECK(res >= 0.0 && res < 1e-10, "residual %g", res); /* the AMG path stops near 1e-11 */
     fixture_free(&fx);
 }
 
@@ -221,7 +224,7 @@ static void test_linear_reproduction(void)
     check_linear_reproduction(13, 9, 0.6);
 }
 
-/* Above the size where the solve switches from KLU to UMFPACK. A smaller
+/* Above the size where the solve switches from KLU to AMG. A smaller
  * jitter: among 17k vertices, +-0.3 h can push one across a diagonal, and
  * the fixture's mean-value weights assume unflipped triangles. */
 static void test_linear_reproduction_large(void)
@@ -356,7 +359,7 @@ static void test_solver_name(void)
 {
     const char *small = ap_solver_name(100), *large = ap_solver_name(100000);
     CHECK(small && strncmp(small, "KLU ", 4) == 0, "name %s", small ? small : "(null)");
-    CHECK(large && strncmp(large, "UMFPACK ", 8) == 0, "name %s", large ? large : "(null)");
+    CHECK(large && strstr(large, "AMG") != NULL, "name %s", large ? large : "(null)");
 }
 
 int main(int argc, char **argv)
@@ -364,13 +367,13 @@ int main(int argc, char **argv)
     static const struct test_case cases[] = {
         {"mean-value weights reproduce a linear function (boundary at its positions)",
          test_linear_reproduction},
-        {"the same above the KLU/UMFPACK switch (17k unknowns)", test_linear_reproduction_large},
+        {"the same above the KLU/AMG switch (17k unknowns)", test_linear_reproduction_large},
         {"boundary UVs are left as given", test_boundary_untouched},
         {"uniform weights: small residual, interior inside the square", test_uniform_weights},
         {"a singular system is AP_ESOLVE with detail, uv untouched", test_singular_is_esolve},
         {"a non-finite weight is AP_ESOLVE naming the vertex", test_nonfinite_weight_is_esolve},
         {"no interior vertex: nothing to solve", test_no_interior},
-        {"small systems name KLU, large ones UMFPACK", test_solver_name},
+        {"small systems name KLU, large ones the AMG path", test_solver_name},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }
