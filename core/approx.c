@@ -432,10 +432,12 @@ static void vertex_distances(const struct pass *ps, double *d)
 }
 
 /* Points on M for a grid of side n (max(rows, cols)): base for n <= 32,
- * base n / 32 above, at most COUNT_GROWTH base. A finer grid's error sits
- * in more, smaller spots, so at a fixed count the spread of the estimate
- * grows with n; this keeps its relative standard deviation under 1% on the
- * shared and generated meshes at AP_APPROX_SAMPLES (docs/approximation.md).
+ * base min(n / 32, tris / faces) above (tris: G's triangles, faces: M's),
+ * at most COUNT_GROWTH base. A grid finer than M puts its error in more,
+ * smaller spots (strips along M's edges), so at a fixed count the spread
+ * of the estimate grows; on a mesh finer than the grid it does not. This
+ * keeps the relative standard deviation of the RMS under 1% on the shared
+ * and generated meshes at AP_APPROX_SAMPLES (docs/approximation.md).
  * sample_count then adds enough that about that many land off G's inactive
  * part (on it both distances are zero and cost next to nothing), at most
  * FORWARD_CAP times as many. */
@@ -444,7 +446,9 @@ static void vertex_distances(const struct pass *ps, double *d)
 static int base_count(const struct pass *ps, int base)
 {
     const struct ap_grid *g = ps->gs->g;
-    double side = g->rows > g->cols ? g->rows : g->cols, f = side / 32.0;
+    double side = g->rows > g->cols ? g->rows : g->cols, f = side / 32.0,
+           finer = (double)ps->gs->bvh.ntri / ps->ref->bvh.ntri;
+    f = f < finer ? f : finer;
     f = f < 1.0 ? 1.0 : f > COUNT_GROWTH ? COUNT_GROWTH : f;
     double n = ceil(base * f);
     return n > 1e9 ? 1000000000 : (int)n;

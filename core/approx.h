@@ -29,14 +29,15 @@ struct ap_approx {
 };
 
 /* Points a measurement draws on M for a grid of up to 32 samples a side;
- * side/32 times as many for a finer grid, at most 4 times (each point gives
- * a forward and a back distance; more are drawn where much of G lies on M,
- * which costs next to nothing). Over 16 seeds the relative standard
- * deviation of the RMS stays under 1% on the shared and generated meshes at
- * grids 16..256 (docs/approximation.md). The coarse count, a quarter, is
- * for searches whose values are only compared with each other. */
-#define AP_APPROX_SAMPLES        8192
-#define AP_APPROX_COARSE_SAMPLES 2048
+ * a finer grid gets min(side/32, its triangles / M's faces) times as many,
+ * at most 4 times (each point gives a forward and a back distance; more are
+ * drawn where much of G lies on M, which costs next to nothing). Over 16
+ * seeds the relative standard deviation of the RMS stays under 1% on the
+ * shared and generated meshes at grids 16..256 (docs/approximation.md).
+ * The coarse count, a quarter, is for searches: the same points of M for
+ * every grid of a size, so their values compare on common points. */
+#define AP_APPROX_SAMPLES        10240
+#define AP_APPROX_COARSE_SAMPLES 2560
 #define AP_APPROX_SEED           0x5eed
 
 enum ap_approx_mode {
