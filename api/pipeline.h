@@ -10,19 +10,11 @@
 #include <stdbool.h>
 #include <stddef.h>
 
+#include "api/body_type.h"
 #include "api/buf.h"
 #include "api/error.h"
 #include "api/part.h"
 #include "api/request.h"
-
-/* What a request body is, from its Content-Type. */
-enum api_body_kind {
-    API_BODY_JSON = 0, /* application/json request document */
-    API_BODY_OBJ,      /* model/obj */
-    API_BODY_MESH,     /* text/plain, octet-stream, model/off: a mesh by content */
-    API_BODY_SNIFF,    /* no Content-Type: JSON request or mesh, by content */
-    API_BODY_MULTIPART /* parts: mesh, directions, params and fields */
-};
 
 /* The solved request: what every output format is rendered from. */
 struct api_solution {

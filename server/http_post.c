@@ -15,35 +15,6 @@
 #include "api/output.h"
 #include "api/params.h"
 
-/* Request Content-Types and the body kind each means. */
-static const struct {
-    const char *media_type;
-    enum api_body_kind kind;
-} body_types[] = {
-    {"application/json", API_BODY_JSON},
-    {"model/obj", API_BODY_OBJ},
-    {"text/x-obj", API_BODY_OBJ},
-    {"application/x-tgif", API_BODY_OBJ},
-    {"text/plain", API_BODY_MESH},
-    {"application/octet-stream", API_BODY_MESH},
-    {"model/off", API_BODY_MESH},
-    {"text/x-off", API_BODY_MESH},
-    {"multipart/form-data", API_BODY_MULTIPART},
-};
-#define N_BODY_TYPES (sizeof body_types / sizeof body_types[0])
-
-/* The media type of a header value, lower-cased, without parameters. */
-static void media_type(const char *v, char *out, size_t n)
-{
-    size_t k = 0;
-    while (*v == ' ' || *v == '\t')
-        v++;
-    for (; *v && *v != ';' && *v != ',' && k + 1 < n; v++)
-        if (*v != ' ' && *v != '\t')
-            out[k++] = (char)tolower((unsigned char)*v);
-    out[k] = '\0';
-}
-
 /* What to answer with: a row of api/output.h, from ?output= and Accept. */
 static bool negotiate(struct request *rq, struct MHD_Connection *conn, struct api_error *err)
 {
@@ -61,27 +32,7 @@ static bool negotiate(struct request *rq, struct MHD_Connection *conn, struct ap
 static bool body_kind(struct request *rq, struct MHD_Connection *conn, struct api_error *err)
 {
     const char *ctype = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "Content-Type");
-    char mt[96] = "";
-    if (ctype)
-        media_type(ctype, mt, sizeof mt);
-    if (!mt[0]) {
-        rq->kind = API_BODY_SNIFF;
-        return true;
-    }
-    for (size_t i = 0; i < N_BODY_TYPES; i++) {
-        if (!strcmp(mt, body_types[i].media_type)) {
-            rq->kind = body_types[i].kind;
-            return true;
-        }
-    }
-    char list[512] = "";
-    for (size_t i = 0, n = 0; i < N_BODY_TYPES && n < sizeof list; i++)
-        n += (size_t)snprintf(list + n, sizeof list - n, "%s%s", i ? ", " : "",
-                              body_types[i].media_type);
-    return api_fail(err, API_CODE_UNSUPPORTED_MEDIA,
-                    "Content-Type '%s' is not one of %s (for curl --data-binary, add -H "
-                    "'Content-Type: model/obj')",
-                    mt, list);
+    return api_body_kind_of(ctype, &rq->kind, err);
 }
 
 static bool parse_length(const char *v, unsigned long long *out)
@@ -103,7 +54,7 @@ static bool body_length(struct request *rq, struct MHD_Connection *conn, unsigne
     const char *te = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "Transfer-Encoding");
     char te_lower[64] = "";
     if (te)
-        media_type(te, te_lower, sizeof te_lower);
+        api_media_type(te, te_lower, sizeof te_lower);
     *length = 0;
     if (strstr(te_lower, "chunked"))
         return true;
