@@ -22,6 +22,7 @@ struct entry {
     int http;
     const char *code;  /* NULL: take ap_status_code() */
     const char *title; /* NULL: take ap_strerror() */
+    bool cli_only;     /* never sent over HTTP */
 };
 
 static const struct entry core_table[AP_STATUS_COUNT] = {
@@ -82,8 +83,8 @@ static const struct entry api_table[API_CODE_COUNT] = {
     [API_CODE_MALFORMED_JSON_MESH] = {400, "malformed_json_mesh",
                                       "the JSON mesh does not have the expected structure"},
     /* The CLI's own: never sent over HTTP (the daemon reads and writes no files). */
-    [API_CODE_FILE_UNREADABLE] = {500, "file_unreadable", "an input file cannot be read"},
-    [API_CODE_FILE_UNWRITABLE] = {500, "file_unwritable", "an output file cannot be written"},
+    [API_CODE_FILE_UNREADABLE] = {500, "file_unreadable", "an input file cannot be read", true},
+    [API_CODE_FILE_UNWRITABLE] = {500, "file_unwritable", "an output file cannot be written", true},
 };
 
 bool api_fail(struct api_error *err, enum api_code code, const char *fmt, ...)
@@ -114,7 +115,7 @@ bool api_fail_core(struct api_error *err, const struct ap_error *core)
 /* The entry for err, and for core errors the core status it stands for. */
 static const struct entry *lookup(const struct api_error *err, enum ap_status *st)
 {
-    static const struct entry unknown = {500, "internal_error", "unknown error"};
+    static const struct entry unknown = {500, "internal_error", "unknown error", false};
     *st = AP_OK;
     if (!err || (int)err->code < 0 || err->code >= API_CODE_COUNT)
         return &unknown;
@@ -145,6 +146,46 @@ const char *api_error_title(const struct api_error *err)
     enum ap_status st;
     const struct entry *e = lookup(err, &st);
     return e->title ? e->title : ap_strerror(st);
+}
+
+/* Row k of the two tables read as one list (api_table, then core_table),
+ * resolved; *sent is false for the rows that are no code of their own
+ * (API_CODE_NONE, API_CODE_CORE, AP_OK) and the CLI's. False past the end. */
+static bool table_row(int k, struct api_code_info *out, bool *sent)
+{
+    const struct entry *e;
+    enum ap_status st = AP_OK;
+    if (k < 0 || k >= API_CODE_COUNT + AP_STATUS_COUNT)
+        return false;
+    if (k < API_CODE_COUNT) {
+        e = &api_table[k];
+        *sent = k != API_CODE_NONE && k != API_CODE_CORE && !e->cli_only;
+    } else {
+        st = (enum ap_status)(k - API_CODE_COUNT);
+        e = &core_table[st];
+        *sent = st != AP_OK;
+    }
+    out->code = e->code ? e->code : ap_status_code(st);
+    out->title = e->title ? e->title : ap_strerror(st);
+    out->http = e->http;
+    return true;
+}
+
+bool api_error_code_info(int i, struct api_code_info *out)
+{
+    struct api_code_info row, earlier;
+    bool sent, earlier_sent;
+    for (int k = 0; i >= 0 && table_row(k, &row, &sent); k++) {
+        bool repeated = false;
+        for (int j = 0; j < k && !repeated; j++)
+            repeated = table_row(j, &earlier, &earlier_sent) && earlier_sent &&
+                       !strcmp(earlier.code, row.code);
+        if (!sent || repeated || i-- > 0)
+            continue;
+        *out = row;
+        return true;
+    }
+    return false;
 }
 
 void api_error_problem_json(const struct api_error *err, const char *instance, struct api_buf *out)

@@ -60,6 +60,17 @@ bool api_fail_core(struct api_error *err, const struct ap_error *core);
 int api_error_http_status(const struct api_error *err);
 const char *api_error_code(const struct api_error *err); /* "index_out_of_range" */
 const char *api_error_title(const struct api_error *err);
+/* One problem code the daemon can send. */
+struct api_code_info {
+    const char *code; /* "index_out_of_range" */
+    int http;         /* its HTTP status (one per code) */
+    const char *title;
+};
+/* The i-th (from 0) distinct code of the table the daemon can send, CLI-only
+ * codes left out, in table order: api codes, then the core's statuses.
+ * False when i is past the last. The OpenAPI document lists them. */
+bool api_error_code_info(int i, struct api_code_info *out);
+
 /* The RFC 9457 problem document: type, title, status, detail, code (and
  * element when known). */
 void api_error_problem_json(const struct api_error *err, const char *instance, struct api_buf *out);

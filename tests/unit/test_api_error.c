@@ -1,7 +1,9 @@
 /*
  * test_api_error.c -- the one table from failures to HTTP: mesh-validation
  * statuses are 422 with the core's code, the others as documented; every
- * code string is distinct; the problem document is valid RFC 9457 JSON.
+ * code string is distinct; the problem document is valid RFC 9457 JSON; the
+ * listing of codes (the OpenAPI document's enum) holds every code the daemon
+ * can send, once, with the status it is sent with, and no CLI-only code.
  */
 #include "api/error.h"
 #include "tests/support/testlib.h"
@@ -155,6 +157,53 @@ static void test_problem_json(void)
     api_buf_free(&b);
 }
 
+/* Whether the listing has code, with status http; counts how often. */
+static int listed(const char *code, int http, bool *status_ok)
+{
+    struct api_code_info info;
+    int times = 0;
+    for (int i = 0; api_error_code_info(i, &info); i++) {
+        if (strcmp(info.code, code) != 0)
+            continue;
+        times++;
+        *status_ok = info.http == http && info.title && info.title[0];
+    }
+    return times;
+}
+
+static void check_listed(const struct api_error *e)
+{
+    bool status_ok = false;
+    int times = listed(api_error_code(e), api_error_http_status(e), &status_ok);
+    CHECK(times == 1 && status_ok, "%s (%d): listed %d times, status ok %d", api_error_code(e),
+          api_error_http_status(e), times, status_ok);
+}
+
+static void test_code_listing(void)
+{
+    for (int c = API_CODE_MALFORMED_JSON; c < API_CODE_COUNT; c++) {
+        struct api_error e;
+        api_fail(&e, (enum api_code)c, "x");
+        if (c == API_CODE_FILE_UNREADABLE || c == API_CODE_FILE_UNWRITABLE) {
+            bool ok;
+            CHECK(listed(api_error_code(&e), 500, &ok) == 0, "CLI-only %s is listed",
+                  api_error_code(&e));
+        } else {
+            check_listed(&e);
+        }
+    }
+    for (int st = AP_ENOMEM; st < AP_STATUS_COUNT; st++) {
+        struct api_error e = core_err((enum ap_status)st);
+        check_listed(&e);
+    }
+    struct api_code_info info;
+    int n = 0;
+    while (api_error_code_info(n, &info))
+        n++;
+    CHECK(n > 20 && !api_error_code_info(n + 1, &info) && !api_error_code_info(-1, &info),
+          "%d codes, and nothing past the end", n);
+}
+
 int main(int argc, char **argv)
 {
     static const struct test_case cases[] = {
@@ -163,6 +212,7 @@ int main(int argc, char **argv)
         {"api codes: HTTP status and stable code of each", test_api_codes},
         {"every code string is distinct", test_codes_distinct},
         {"problem+json parses back with every field", test_problem_json},
+        {"the code listing: every code sent over HTTP once, with its status", test_code_listing},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }
