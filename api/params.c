@@ -149,10 +149,38 @@ static bool in_bounds(const struct api_param *p, double x)
            (p->hi_open ? x < p->hi : x <= p->hi);
 }
 
+static const char *digits(const char *s)
+{
+    while (*s >= '0' && *s <= '9')
+        s++;
+    return s;
+}
+
+/* A decimal number, the grammar of JSON's numbers with an optional '+' and
+ * either side of the point optional: [+-](D+[.D*]|.D+)[(e|E)[+-]D+]. Of
+ * what strtod takes, this leaves out blanks, hex, inf and nan, so the text
+ * forms accept what the OpenAPI document's "type: number" says. */
+static bool decimal_syntax(const char *s)
+{
+    s += *s == '+' || *s == '-';
+    const char *int_end = digits(s), *end = int_end;
+    if (*end == '.')
+        end = digits(end + 1);
+    if (end - s < 1 + (*int_end == '.')) /* no digit at all */
+        return false;
+    if (*end == 'e' || *end == 'E') {
+        const char *exp = end + 1 + (end[1] == '+' || end[1] == '-');
+        end = digits(exp);
+        if (end == exp)
+            return false;
+    }
+    return *end == '\0';
+}
+
 static bool parse_number(const struct api_param *p, const char *s, double *out)
 {
     char *end;
-    if (!*s)
+    if (!decimal_syntax(s))
         return false;
     double x = strtod(s, &end);
     if (*end != '\0' || !in_bounds(p, x))

@@ -98,6 +98,11 @@ void api_params_cli_help(struct api_buf *out);
  * JSON Schema 2020-12), with its bounds, default and description. */
 void api_param_schema_json(int id, unsigned where, struct api_buf *out);
 
+/* The regular expression (anchored; ECMA-262 and POSIX ERE alike) of the
+ * text forms of a GRID or IDS4 row: exactly the texts that parse. Nothing
+ * for the other types. */
+void api_param_pattern(int id, struct api_buf *out);
+
 /* The OpenAPI pieces: the query parameter objects of POST /v1/parameterize
  * (a JSON array), and the "properties" object of the JSON document
  * (API_IN_JSON) or of the multipart form (API_IN_FORM). */

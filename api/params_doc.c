@@ -5,7 +5,9 @@
  */
 #include "api/params.h"
 
+#include <limits.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #define HELP_INDENT 22
@@ -77,32 +79,176 @@ void api_params_cli_help(struct api_buf *out)
 
 /* ------------------------------------------------------------ schemas */
 
-static void number_bounds(struct api_buf *b, const struct api_param *p, const char *type)
+/* The regular expressions below are the common subset of ECMA-262 (what
+ * JSON Schema's "pattern" means) and POSIX ERE (what the unit test checks
+ * them with): groups, alternation, classes and {m,n} only. */
+
+static void digit_class(struct api_buf *b, char lo, char hi)
 {
-    api_buf_printf(b, "\"type\":\"%s\"", type);
+    if (lo == hi)
+        api_buf_append(b, &lo, 1);
+    else
+        api_buf_printf(b, "[%c-%c]", lo, hi);
+}
+
+static void any_digits(struct api_buf *b, size_t n)
+{
+    if (n == 1)
+        api_buf_puts(b, "[0-9]");
+    else if (n > 1)
+        api_buf_printf(b, "[0-9]{%zu}", n);
+}
+
+static bool all_of(const char *s, size_t n, char c)
+{
+    for (size_t i = 0; i < n; i++)
+        if (s[i] != c)
+            return false;
+    return true;
+}
+
+/* Every n-digit string from a to b (n digits each, a <= b): equal leading
+ * digits, then a's digit with any larger tail, the digits strictly between
+ * with any tail, b's digit with any smaller tail. */
+static void digit_span(struct api_buf *b, const char *lo, const char *hi, size_t n)
+{
+    static const char nines[] = "9999999999999999999", zeros[] = "0000000000000000000";
+    for (; n > 0 && *lo == *hi; lo++, hi++, n--)
+        api_buf_append(b, lo, 1);
+    if (n == 0)
+        return;
+    bool lo_full = all_of(lo + 1, n - 1, '0'), hi_full = all_of(hi + 1, n - 1, '9');
+    char first = lo_full ? lo[0] : (char)(lo[0] + 1), last = hi_full ? hi[0] : (char)(hi[0] - 1);
+    const char *sep = "";
+    bool group = !lo_full + (first <= last) + !hi_full > 1;
+    api_buf_puts(b, group ? "(" : "");
+    if (!lo_full) {
+        api_buf_append(b, lo, 1);
+        digit_span(b, lo + 1, nines, n - 1);
+        sep = "|";
+    }
+    if (first <= last) {
+        api_buf_puts(b, sep);
+        digit_class(b, first, last);
+        any_digits(b, n - 1);
+        sep = "|";
+    }
+    if (!hi_full) {
+        api_buf_puts(b, sep);
+        api_buf_append(b, hi, 1);
+        digit_span(b, zeros, hi + 1, n - 1);
+    }
+    api_buf_puts(b, group ? ")" : "");
+}
+
+/* A regular expression (no anchors) for the decimal integers in [lo, hi],
+ * 0 <= lo <= hi, leading zeros allowed: what parse_uint() and the bounds
+ * check accept together. One alternative per digit count, the counts whose
+ * every number is in range as one [1-9][0-9]{m,n}. */
+static void uint_range_re(struct api_buf *b, long lo, long hi)
+{
+    static const char nines[] = "9999999999999999999";
+    char a[24], z[24];
+    int nlo = snprintf(a, sizeof a, "%ld", lo), nhi = snprintf(z, sizeof z, "%ld", hi);
+    bool lo_full = lo <= 1, hi_full = all_of(z, (size_t)nhi, '9');
+    int full_from = lo_full ? nlo : nlo + 1, full_to = hi_full ? nhi : nhi - 1;
+    if (lo == 0 && nhi > 1)
+        full_from = 2; /* 0-9 has its own class */
+    api_buf_puts(b, "0*(");
+    const char *sep = "";
+    for (int n = nlo; n <= nhi; n++) {
+        if (n >= full_from && n <= full_to) {
+            api_buf_printf(b, "%s[1-9]", sep);
+            if (full_to > n)
+                api_buf_printf(b, "[0-9]{%d,%d}", n - 1, full_to - 1);
+            else
+                any_digits(b, (size_t)n - 1);
+            n = full_to;
+        } else {
+            char from[24], to[24];
+            if (n == nlo)
+                memcpy(from, a, sizeof a);
+            else
+                snprintf(from, sizeof from, "1%0*d", n - 1, 0);
+            snprintf(to, sizeof to, "%.*s", n, n == nhi ? z : nines);
+            api_buf_puts(b, sep);
+            digit_span(b, from, to, (size_t)n);
+        }
+        sep = "|";
+    }
+    api_buf_puts(b, ")");
+}
+
+/* The whole text of a GRID ("RxC") or IDS4 ("a,b,c,d") row, anchored. */
+static void pattern_re(struct api_buf *b, const struct api_param *p)
+{
+    api_buf_puts(b, "^");
+    if (p->type == API_T_GRID) {
+        uint_range_re(b, (long)p->lo, (long)p->hi);
+        api_buf_puts(b, "[xX]");
+        uint_range_re(b, (long)p->lo, (long)p->hi);
+    } else {
+        for (int k = 0; k < 4; k++) {
+            api_buf_puts(b, k ? "," : "");
+            uint_range_re(b, 0, INT_MAX);
+        }
+    }
+    api_buf_puts(b, "$");
+}
+
+/* The expressions need no JSON escapes: digits, classes and punctuation. */
+static void pattern(struct api_buf *b, const struct api_param *p)
+{
+    api_buf_puts(b, "\"type\":\"string\",\"pattern\":\"");
+    pattern_re(b, p);
+    api_buf_puts(b, "\"");
+}
+
+void api_param_pattern(int id, struct api_buf *out)
+{
+    const struct api_param *p = &api_params[id];
+    if (p->type == API_T_GRID || p->type == API_T_IDS4)
+        pattern_re(out, p);
+}
+
+static void number_bounds(struct api_buf *b, const struct api_param *p)
+{
     if (isfinite(p->lo))
         api_buf_printf(b, ",\"%s\":%.17g", p->lo_open ? "exclusiveMinimum" : "minimum", p->lo);
     if (isfinite(p->hi))
         api_buf_printf(b, ",\"%s\":%.17g", p->hi_open ? "exclusiveMaximum" : "maximum", p->hi);
 }
 
-/* An integer >= 2 (up to ten digits) in a regular expression. */
-#define INT2_RE "0*([2-9]|[1-9][0-9]{1,9})"
+static void choices(struct api_buf *b, const struct api_param *p, bool nullable)
+{
+    api_buf_puts(b, nullable ? "\"type\":[\"string\",\"null\"],\"enum\":["
+                             : "\"type\":\"string\","
+                               "\"enum\":[");
+    for (int i = 0; p->choices[i]; i++) {
+        api_buf_puts(b, i ? "," : "");
+        api_buf_json_string(b, p->choices[i]);
+    }
+    api_buf_puts(b, nullable ? ",null]" : "]");
+}
 
+/* A value as text: the query string, a multipart field. */
 static void text_schema(struct api_buf *b, const struct api_param *p)
 {
     switch (p->type) {
-    case API_T_NUMBER:
-        api_buf_puts(b, "\"type\":\"string\",\"pattern\":\"^[-+0-9.eE]+$\"");
+    case API_T_ENUM:
+        choices(b, p, false);
         break;
-    case API_T_BOOL:
-        api_buf_puts(b, "\"type\":\"string\",\"enum\":[\"\",\"1\",\"true\",\"0\",\"false\"]");
+    case API_T_NUMBER:
+        api_buf_puts(b, "\"type\":\"number\"");
+        number_bounds(b, p);
+        break;
+    case API_T_BOOL: /* an empty value is true: ?per_vertex */
+        api_buf_puts(b, "\"anyOf\":[{\"type\":\"boolean\"},"
+                        "{\"type\":\"string\",\"enum\":[\"1\",\"0\",\"\"]}]");
         break;
     case API_T_GRID:
-        api_buf_puts(b, "\"type\":\"string\",\"pattern\":\"^" INT2_RE "[xX]" INT2_RE "$\"");
-        break;
     case API_T_IDS4:
-        api_buf_puts(b, "\"type\":\"string\",\"pattern\":\"^\\\\d+,\\\\d+,\\\\d+,\\\\d+$\"");
+        pattern(b, p);
         break;
     default:
         api_buf_puts(b, "\"type\":\"string\"");
@@ -110,64 +256,72 @@ static void text_schema(struct api_buf *b, const struct api_param *p)
     }
 }
 
+/* A member of the JSON document; null is taken as absent, except for the
+ * mesh members (null is not a mesh). */
 static void json_schema(struct api_buf *b, const struct api_param *p)
 {
     switch (p->type) {
+    case API_T_ENUM:
+        choices(b, p, true);
+        break;
     case API_T_NUMBER:
-        number_bounds(b, p, "number");
+        api_buf_puts(b, "\"type\":[\"number\",\"null\"]");
+        number_bounds(b, p);
         break;
     case API_T_BOOL:
-        api_buf_puts(b, "\"type\":\"boolean\"");
+        api_buf_puts(b, "\"type\":[\"boolean\",\"null\"]");
         break;
     case API_T_GRID:
         api_buf_printf(b,
                        "\"oneOf\":[{\"type\":\"array\",\"minItems\":2,\"maxItems\":2,"
-                       "\"items\":{\"type\":\"integer\",\"minimum\":%g,\"maximum\":%.0f}},"
-                       "{\"type\":\"string\",\"pattern\":\"^" INT2_RE "[xX]" INT2_RE "$\"},"
-                       "{\"type\":\"null\"}]",
+                       "\"items\":{\"type\":\"integer\",\"minimum\":%.0f,\"maximum\":%.0f}},{",
                        p->lo, p->hi);
+        pattern(b, p);
+        api_buf_puts(b, "},{\"type\":\"null\"}]");
         break;
     case API_T_IDS4:
-        api_buf_puts(b, "\"oneOf\":[{\"type\":\"array\",\"minItems\":4,\"maxItems\":4,"
-                        "\"items\":{\"type\":\"integer\",\"minimum\":0,\"maximum\":2147483647}},"
-                        "{\"type\":\"string\",\"pattern\":\"^\\\\d+,\\\\d+,\\\\d+,\\\\d+$\"}]");
+        api_buf_printf(b,
+                       "\"oneOf\":[{\"type\":\"array\",\"minItems\":4,\"maxItems\":4,"
+                       "\"items\":{\"type\":\"integer\",\"minimum\":0,\"maximum\":%d}},{",
+                       INT_MAX);
+        pattern(b, p);
+        api_buf_puts(b, "},{\"type\":\"null\"}]");
         break;
     case API_T_MESH:
         api_buf_puts(b, "\"$ref\":\"#/components/schemas/Mesh\"");
         break;
     case API_T_VECTORS:
-        api_buf_puts(b, "\"oneOf\":[{\"type\":\"array\","
-                        "\"items\":{\"$ref\":\"#/components/schemas/Vec3\"}},"
-                        "{\"type\":\"null\"}]");
+        api_buf_puts(b, "\"type\":[\"array\",\"null\"],"
+                        "\"items\":{\"$ref\":\"#/components/schemas/Vec3\"}");
         break;
+    case API_T_OBJ:
     default:
         api_buf_puts(b, "\"type\":\"string\"");
         break;
     }
+}
+
+/* The default in the value's own JSON type. */
+static void default_value(struct api_buf *b, const struct api_param *p)
+{
+    if (!p->def)
+        return;
+    api_buf_puts(b, ",\"default\":");
+    if (p->type == API_T_NUMBER || p->type == API_T_BOOL)
+        api_buf_puts(b, p->def);
+    else
+        api_buf_json_string(b, p->def);
 }
 
 void api_param_schema_json(int id, unsigned where, struct api_buf *out)
 {
     const struct api_param *p = &api_params[id];
     api_buf_puts(out, "{");
-    if (p->type == API_T_ENUM) {
-        api_buf_puts(out, "\"type\":\"string\",\"enum\":[");
-        for (int i = 0; p->choices[i]; i++) {
-            api_buf_puts(out, i ? "," : "");
-            api_buf_json_string(out, p->choices[i]);
-        }
-        api_buf_puts(out, "]");
-    } else if (where == API_IN_JSON) {
+    if (where == API_IN_JSON)
         json_schema(out, p);
-    } else {
+    else
         text_schema(out, p);
-    }
-    if (p->def && (p->type == API_T_ENUM || where != API_IN_JSON)) {
-        api_buf_puts(out, ",\"default\":");
-        api_buf_json_string(out, p->def);
-    } else if (p->def) {
-        api_buf_printf(out, ",\"default\":%s", p->def);
-    }
+    default_value(out, p);
     api_buf_puts(out, ",\"description\":");
     api_buf_json_string(out, p->help);
     api_buf_puts(out, "}");

@@ -3,15 +3,19 @@
  * every default parses as its row's type, the CLI's help lists every CLI
  * row, the OpenAPI pieces are valid JSON naming every row of their
  * interface with the row's bounds, the text and JSON forms of a value agree,
- * and the bounds of the engine's options are the core's (ap_options_check
- * accepts exactly what the rows accept).
+ * the bounds of the engine's options are the core's (ap_options_check
+ * accepts exactly what the rows accept), and the documented text forms are
+ * what the parser takes: the generated patterns match exactly the texts
+ * that parse, and a text number is a decimal number.
  */
 #include "api/params.h"
 #include "core/ap.h"
 #include "tests/support/testlib.h"
 
 #include <cjson/cJSON.h>
+#include <limits.h>
 #include <math.h>
+#include <regex.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -168,6 +172,120 @@ static void test_bounds_are_the_cores(void)
     }
 }
 
+/* Texts around every edge of the integer bounds, in each grammar. */
+static const char *const int_texts[] = {
+    "0",
+    "1",
+    "2",
+    "9",
+    "10",
+    "19",
+    "20",
+    "99",
+    "100",
+    "007",
+    "02",
+    "00",
+    "",
+    "-1",
+    "+2",
+    " 2",
+    "2 ",
+    "1e1",
+    "2.0",
+    "x",
+    "2147483646",
+    "2147483647",
+    "2147483648",
+    "2147483650",
+    "2147483700",
+    "2147490000",
+    "2148000000",
+    "2200000000",
+    "3000000000",
+    "9999999999",
+    "10000000000",
+    "02147483647",
+    "0002147483648",
+    "1999999999",
+    "2099999999",
+    "2139999999",
+    "2146999999",
+    "2147399999",
+    "2147479999",
+    "2147482999",
+    "2147483599",
+    "2147483639",
+};
+
+/* The text matches pattern (POSIX ERE, the syntax api_param_pattern keeps to). */
+static bool matches(const char *re, const char *text)
+{
+    regex_t rx;
+    if (regcomp(&rx, re, REG_EXTENDED | REG_NOSUB) != 0)
+        return false;
+    bool m = regexec(&rx, text, 0, NULL, 0) == 0;
+    regfree(&rx);
+    return m;
+}
+
+static void check_pattern(int id, const char *text)
+{
+    struct api_buf re;
+    struct api_value v;
+    struct api_error e;
+    api_buf_init(&re);
+    api_param_pattern(id, &re);
+    memset(&v, 0, sizeof v);
+    bool parses = api_param_parse_text(id, text, &v, &e);
+    CHECK(re.data && matches(re.data, text) == parses, "%s \"%s\": parses %d, pattern %.60s...",
+          api_params[id].name, text, parses, re.data ? re.data : "(none)");
+    api_buf_free(&re);
+}
+
+static void test_patterns_are_the_parsers(void)
+{
+    size_t n = sizeof int_texts / sizeof int_texts[0];
+    char text[80];
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = 0; j < n; j += 3) {
+            snprintf(text, sizeof text, "%sx%s", int_texts[i], int_texts[j]);
+            check_pattern(API_P_GRID, text);
+            snprintf(text, sizeof text, "%sX%s", int_texts[j], int_texts[i]);
+            check_pattern(API_P_GRID, text);
+            snprintf(text, sizeof text, "%s,%s,%s,%s", int_texts[i], int_texts[j], int_texts[i],
+                     int_texts[n - 1 - j]);
+            check_pattern(API_P_CORNERS, text);
+        }
+    static const char *const odd[] = {"2x2x2",     "x2",     "2x",    "2,3,4",
+                                      "1,2,3,4,5", ",1,2,3", "1,2,3,"};
+    for (size_t i = 0; i < sizeof odd / sizeof odd[0]; i++) {
+        check_pattern(API_P_GRID, odd[i]);
+        check_pattern(API_P_CORNERS, odd[i]);
+    }
+}
+
+/* A text number is a decimal number (no blanks, hex, inf or nan): what the
+ * document's "type: number" means for a query value or a field. */
+static void test_text_numbers_are_decimal(void)
+{
+    static const struct {
+        const char *text;
+        bool ok;
+    } t[] = {{"2", true},    {"2.", true},     {".5", true},    {"+1", true},   {"1e3", true},
+             {"1E+3", true}, {"2.5e-1", true}, {"0", true},     {"-0", true},   {"", false},
+             {".", false},   {"e3", false},    {"1e", false},   {"1e+", false}, {" 2", false},
+             {"2 ", false},  {"0x10", false},  {"inf", false},  {"nan", false}, {"1.2.3", false},
+             {"--1", false}, {"+", false},     {"1e400", false}};
+    for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
+        struct api_value v;
+        struct api_error e;
+        memset(&v, 0, sizeof v);
+        CHECK(api_param_parse_text(API_P_BETA, t[i].text, &v, &e) == t[i].ok, "beta \"%s\"",
+              t[i].text);
+    }
+}
+
 int main(int argc, char **argv)
 {
     static const struct test_case cases[] = {
@@ -176,6 +294,9 @@ int main(int argc, char **argv)
         {"OpenAPI parameters and properties are generated from the rows", test_openapi_pieces},
         {"a value's text and JSON forms agree", test_text_and_json_agree},
         {"the table accepts exactly what ap_options_check() accepts", test_bounds_are_the_cores},
+        {"the GRID and IDS4 patterns match exactly the texts that parse",
+         test_patterns_are_the_parsers},
+        {"a text number is a decimal number", test_text_numbers_are_decimal},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }
