@@ -1,7 +1,7 @@
 /*
  * multipart.c -- see multipart.h. The post processor calls iterate() with
  * consecutive pieces of each part (off = offset within the part); a piece
- * at off 0 starts a new part. Each part's bytes are appended to one growing
+ * that does not continue the current part starts a new one. Each part's bytes are appended to one growing
  * buffer, kept NUL-terminated for the text parsers.
  */
 #include "server/multipart.h"
@@ -46,7 +46,13 @@ static enum MHD_Result iterate(void *cls, enum MHD_ValueKind kind, const char *k
         mp->failed = true;
         return MHD_NO;
     }
-    if (off == 0 || !mp->current || strcmp(mp->current->name, key) != 0) {
+    /* A piece continues the current part when it names it and starts where
+     * it ends. (libmicrohttpd may announce a part with an empty piece at
+     * off 0 and then deliver its first bytes at off 0 again, when the body
+     * is split right after a short value.) */
+    bool continues =
+        mp->current && strcmp(mp->current->name, key) == 0 && off == (uint64_t)mp->current->len;
+    if (!continues) {
         if (++mp->nparts > MAX_PARTS) {
             snprintf(mp->error, sizeof mp->error, "more than %d parts", MAX_PARTS);
             mp->failed = true;

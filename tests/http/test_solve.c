@@ -245,6 +245,57 @@ static void test_multipart_params_part(void)
     http_resp_free(&r);
 }
 
+/* Appends one form-data part to b (boundary "b0undary"). */
+static size_t add_part(char *b, size_t at, size_t cap, const char *name, const char *data)
+{
+    return at + (size_t)snprintf(b + at, cap - at,
+                                 "--b0undary\r\nContent-Disposition: form-data; name=\"%s\"\r\n\r\n"
+                                 "%s\r\n",
+                                 name, data);
+}
+
+/* The same form, with the body sent in pieces that end right after each
+ * short value (as fetch's FormData sends it): every value must arrive. */
+static void test_multipart_split_after_short_values(void)
+{
+    size_t cap = mesh_len + strlen(dirs_text) + 4096, n = 0;
+    char *body = malloc(cap), head[256];
+    n = add_part(body, n, cap, "mesh", mesh_obj);
+    n = add_part(body, n, cap, "directions", dirs_text);
+    size_t cut1 = add_part(body, n, cap, "beta", "2") - 2;
+    n = add_part(body, n, cap, "beta", "2");
+    size_t cut2 = add_part(body, n, cap, "grid", "16x12") - 2;
+    n = add_part(body, n, cap, "grid", "16x12");
+    n += (size_t)snprintf(body + n, cap - n, "--b0undary--\r\n");
+    int len = snprintf(head, sizeof head,
+                       "POST /v1/parameterize HTTP/1.1\r\nHost: x\r\nConnection: close\r\n"
+                       "Content-Type: multipart/form-data; boundary=b0undary\r\n"
+                       "Content-Length: %zu\r\n\r\n",
+                       n);
+    int fd = http_raw_connect(D.port);
+    size_t acap = (size_t)4 << 20;
+    char *answer = malloc(acap);
+    CHECK(fd >= 0 && answer, "connect");
+    if (fd >= 0 && answer) {
+        bool sent = http_raw_send(fd, head, (size_t)len) && http_raw_send(fd, body, cut1);
+        http_sleep_ms(30);
+        sent = sent && http_raw_send(fd, body + cut1, cut2 - cut1);
+        http_sleep_ms(30);
+        sent = sent && http_raw_send(fd, body + cut2, n - cut2);
+        long got = sent ? http_raw_read(fd, answer, acap, 30) : -1;
+        const char *doc = got > 0 ? strstr(answer, "\r\n\r\n") : NULL;
+        struct http_resp r = {.status = got > 0 ? http_raw_status(answer) : 0,
+                              .body = doc ? (char *)doc + 4 : (char *)""};
+        snprintf(r.content_type, sizeof r.content_type, "%s",
+                 strstr(answer, "Content-Type: application/json") ? "application/json" : "");
+        check_same(&r);
+    }
+    if (fd >= 0)
+        close(fd);
+    free(answer);
+    free(body);
+}
+
 static void test_multipart_json_mesh_part(void)
 {
     /* The mesh part recognised by content: JSON, labelled octet-stream. */
@@ -394,6 +445,8 @@ static const struct test_case cases[] = {
     {"multipart as curl -F sends it gives the CLI's document", test_multipart_as_curl_sends_it},
     {"multipart with a params JSON part gives the CLI's document", test_multipart_params_part},
     {"multipart with a JSON mesh part gives the CLI's document", test_multipart_json_mesh_part},
+    {"multipart sent in pieces that end after short values gives the CLI's document",
+     test_multipart_split_after_short_values},
     {"raw model/obj with query parameters equals the JSON form", test_raw_obj_matches_json_form},
     {"raw text/plain OBJ solves", test_raw_text_plain_without_field_is_cli_without_field},
     {"Accept: model/obj is the CLI's --out-obj, byte for byte", test_obj_response_is_cli_out_obj},
