@@ -12,9 +12,18 @@
 const char *srv_openapi_template(size_t *len);
 
 /* The finished document, a new NUL-terminated string the caller frees, or
- * NULL when out of memory. Every string value "$generated:NAME" of the
- * template is replaced: query-parameters, json-properties,
- * form-properties (from api/param_table.h), version (AP_VERSION). */
+ * NULL when out of memory or when the template has a marker this file does
+ * not know. Every string value "$generated:NAME" of the template is
+ * replaced by the JSON NAME stands for:
+ *   query-parameters   the query parameter objects   (api/param_table.h)
+ *   json-properties    Request.properties            (API_IN_JSON rows)
+ *   form-properties    Form.properties               (API_IN_FORM rows)
+ *   request-content    requestBody.content           (api/body_type.c)
+ *   result-content     the 200 answer's content      (api/output.c)
+ *   problem-code       Problem.code, every code      (api/error.c)
+ *   problem:NNN        a Problem with status NNN and its codes
+ *   schemes            Scheme.enum                   (ap_scheme_names)
+ *   version            info.version                  (AP_VERSION) */
 char *srv_openapi_build(size_t *len);
 
 #endif

@@ -134,8 +134,11 @@ static void test_openapi_lists_exactly_the_routes(void)
         SRV_ROUTES(ROW)
 #undef ROW
     };
-    int ntable = (int)(sizeof table / sizeof table[0]), ndoc = 0;
-    /* Every documented operation is in the server's table... */
+    int ntable = (int)(sizeof table / sizeof table[0]), ndoc = 0, nget = 0;
+    for (int i = 0; i < ntable; i++)
+        nget += !strcmp(table[i].method, "GET");
+    /* Every documented operation is in the server's table (HEAD on its GET
+     * routes)... */
     const cJSON *p;
     cJSON_ArrayForEach(p, paths)
     {
@@ -150,14 +153,16 @@ static void test_openapi_lists_exactly_the_routes(void)
             method[k] = '\0';
             bool found = false;
             for (int i = 0; i < ntable; i++)
-                found = found ||
-                        (!strcmp(table[i].path, p->string) && !strcmp(table[i].method, method));
+                found = found || (!strcmp(table[i].path, p->string) &&
+                                  (!strcmp(table[i].method, method) ||
+                                   (!strcmp(table[i].method, "GET") && !strcmp(method, "HEAD"))));
             CHECK(found, "documented %s %s is not a route of the server", method, p->string);
             ndoc++;
         }
     }
     /* ...and every route of the table is documented and really answers. */
-    CHECK(ndoc == ntable, "%d documented operations, %d routes", ndoc, ntable);
+    CHECK(ndoc == ntable + nget, "%d documented operations, %d routes (%d GET, with HEAD)", ndoc,
+          ntable, nget);
     for (int i = 0; i < ntable; i++) {
         const cJSON *item = cJSON_GetObjectItemCaseSensitive(paths, table[i].path);
         char lower[16];
@@ -167,6 +172,9 @@ static void test_openapi_lists_exactly_the_routes(void)
         lower[k] = '\0';
         CHECK(item && cJSON_GetObjectItemCaseSensitive(item, lower), "%s %s undocumented",
               table[i].method, table[i].path);
+        CHECK(strcmp(table[i].method, "GET") != 0 ||
+                  (item && cJSON_GetObjectItemCaseSensitive(item, "head")),
+              "HEAD %s undocumented", table[i].path);
         struct http_resp a;
         struct http_req q = {.method = table[i].method,
                              .path = table[i].path,
