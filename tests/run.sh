@@ -3,6 +3,14 @@
 # and prints the total. Exit status 1 if anything failed or did not report.
 BUILD=${BUILD:-build}
 export BUILD
+# The HTTP tests record every answer they get here; tests/scripts/openapi.sh
+# then checks each one against the OpenAPI document (AP_HTTP_RECORD= turns
+# the recording off).
+AP_HTTP_RECORD=${AP_HTTP_RECORD-$BUILD/http-responses}
+export AP_HTTP_RECORD
+if [ -n "$AP_HTTP_RECORD" ]; then
+    rm -rf "$AP_HTTP_RECORD" && mkdir -p "$AP_HTTP_RECORD"
+fi
 total_pass=0
 total_fail=0
 log=$(mktemp)

@@ -11,6 +11,7 @@
 #include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -266,6 +267,49 @@ void http_resp_free(struct http_resp *r)
     memset(r, 0, sizeof *r);
 }
 
+/* With $AP_HTTP_RECORD naming a directory, every answer http_do() gets is
+ * written there as one JSON file: method, path, status, the headers the
+ * OpenAPI document declares, and the body (up to RECORD_MAX bytes of text),
+ * so that tests/scripts/openapi.sh checks what every HTTP test received
+ * against the document. Best effort: a file that cannot be written is
+ * skipped. */
+#define RECORD_MAX ((size_t)4 << 20)
+
+static void record_answer(const struct http_req *q, const struct http_resp *r)
+{
+    static atomic_int seq;
+    const char *dir = getenv("AP_HTTP_RECORD");
+    if (!dir || !*dir || r->status < 200) /* none, or only an interim 100 Continue */
+        return;
+    cJSON *j = cJSON_CreateObject();
+    const char *method = q->method ? q->method : q->body || q->nparts > 0 ? "POST" : "GET";
+    cJSON_AddStringToObject(j, "method", method);
+    cJSON_AddStringToObject(j, "path", q->path);
+    cJSON_AddNumberToObject(j, "status", (double)r->status);
+    cJSON *h = cJSON_AddObjectToObject(j, "headers");
+    if (r->content_type[0])
+        cJSON_AddStringToObject(h, "content-type", r->content_type);
+    if (r->retry_after[0])
+        cJSON_AddStringToObject(h, "retry-after", r->retry_after);
+    if (r->allow[0])
+        cJSON_AddStringToObject(h, "allow", r->allow);
+    bool text = r->len <= RECORD_MAX && memchr(r->body, '\0', r->len) == NULL;
+    if (text)
+        cJSON_AddStringToObject(j, "body", r->body);
+    else
+        cJSON_AddBoolToObject(j, "body_omitted", true);
+    char path[4096];
+    snprintf(path, sizeof path, "%s/%ld-%d.json", dir, (long)getpid(), atomic_fetch_add(&seq, 1));
+    char *out = cJSON_PrintUnformatted(j);
+    FILE *f = out ? fopen(path, "w") : NULL;
+    if (f) {
+        fputs(out, f);
+        fclose(f);
+    }
+    free(out);
+    cJSON_Delete(j);
+}
+
 bool http_do(const struct http_daemon *d, const struct http_req *q, struct http_resp *r)
 {
     pthread_once(&curl_once, curl_init_once);
@@ -341,6 +385,7 @@ bool http_do(const struct http_daemon *d, const struct http_req *q, struct http_
     curl_slist_free_all(h);
     curl_mime_free(mime);
     curl_easy_cleanup(c);
+    record_answer(q, r);
     return rc == CURLE_OK;
 }
 

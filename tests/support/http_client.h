@@ -70,7 +70,9 @@ struct http_req {
 };
 
 void http_resp_free(struct http_resp *r);
-/* Performs req against d; false if curl failed (r->curl_code says why). */
+/* Performs req against d; false if curl failed (r->curl_code says why).
+ * With $AP_HTTP_RECORD set to a directory, the answer is also written there
+ * (tests/scripts/openapi.sh checks those against the OpenAPI document). */
 bool http_do(const struct http_daemon *d, const struct http_req *req, struct http_resp *r);
 /* GET path; returns the status (0 on failure). r may be NULL. */
 long http_get(const struct http_daemon *d, const char *path, struct http_resp *r);
