@@ -16,10 +16,10 @@ WARN      = -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes -Wfo
 ALLCFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) $(SAN) -MMD -MP
 CPPFLAGS += -I. -I/usr/include/suitesparse
 
-CORE_LIBS   = -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm
-API_LIBS    = -lcjson -lpthread
+CORE_LIBS   = -lcholmod -lumfpack -lklu -lbtf -lamd -lcolamd -lsuitesparseconfig -lm
+API_LIBS    = -lcjson -lcairo -lpthread
 SERVER_LIBS = -lmicrohttpd -lpthread
-TEST_LIBS   = -lcurl -lpthread -lquadmath
+TEST_LIBS   = -lcurl -lpthread -lquadmath -lexpat -lfontconfig
 
 CORE_SRC   = $(wildcard core/*.c)
 API_SRC    = $(wildcard api/*.c)
@@ -77,9 +77,10 @@ $(BUILD)/tests/http_%: $(BUILD)/obj/tests/http/%.o $(SUPPORT_OBJ) $(API_LIB) $(C
 	@mkdir -p $(dir $@)
 	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(CORE_LIBS) $(TEST_LIBS)
 
-$(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(SUPPORT_OBJ) $(API_LIB) $(CORE_LIB)
+# Benchmarks run with the binaries' process tuning (platform/).
+$(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(SUPPORT_OBJ) $(PLATFORM_OBJ) $(API_LIB) $(CORE_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(CORE_LIBS) $(TEST_LIBS)
+	$(CC) $(ALLCFLAGS) -o $@ $^ $(API_LIBS) $(CORE_LIBS) $(TEST_LIBS) -ldl
 
 # Builds, then runs the daemon in the foreground (flags via ARGS="--port 9000 ...").
 run: all
@@ -136,3 +137,13 @@ $(BUILD)/obj/tests/support/testlib.o: CPPFLAGS += -DAP_SOURCE_DIR='"$(CURDIR)"'
 
 # server/openapi.c embeds server/openapi.json with .incbin, which -MMD cannot see.
 $(BUILD)/obj/server/openapi.o: server/openapi.json
+
+# server/static_files.c embeds the web viewer (server/viewer/) and three.js
+# from Debian's libjs-three (THREE_DIR) the same way.
+THREE_DIR ?= /usr/share/javascript/three
+THREE_FILES = $(THREE_DIR)/build/three.module.js $(THREE_DIR)/examples/jsm/controls/OrbitControls.js
+$(BUILD)/obj/server/static_files.o $(BUILD)/obj/tests/http/test_static.o: \
+    CPPFLAGS += -DSRV_THREE_DIR='"$(THREE_DIR)"'
+$(BUILD)/obj/server/static_files.o: $(wildcard server/viewer/*) $(THREE_FILES)
+$(THREE_FILES):
+	@echo "$@ is missing: install libjs-three (scripts/install-deps.sh)" >&2; exit 1

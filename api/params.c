@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "api/output.h"
+#include "api/picture.h"
 #include "core/ap.h"
 
 const struct api_param api_params[API_P_COUNT] = {
@@ -35,9 +36,13 @@ static bool name_is(const char *name, const char *s, size_t len, bool dashes)
 int api_param_find(const char *name, size_t len, unsigned where)
 {
     bool dashes = (where & API_IN_JSON) == 0; /* JSON members are spelled exactly */
-    for (int id = 0; id < API_P_COUNT; id++)
-        if ((api_params[id].where & where) && name_is(api_params[id].name, name, len, dashes))
+    for (int id = 0; id < API_P_COUNT; id++) {
+        const struct api_param *p = &api_params[id];
+        if ((p->where & where) &&
+            (name_is(p->name, name, len, dashes) ||
+             (p->alias && (where & API_IN_HTTP) && name_is(p->alias, name, len, dashes))))
             return id;
+    }
     return -1;
 }
 
@@ -75,6 +80,12 @@ void api_param_describe(int id, struct api_buf *b)
     case API_T_NUMBER:
     case API_T_GRID:
         bound_text(b, p);
+        break;
+    case API_T_INT:
+        api_buf_printf(b, "an integer in [%g, %g]", p->lo, p->hi);
+        break;
+    case API_T_VEC3:
+        api_buf_puts(b, "three finite numbers \"x,y,z\", not all zero");
         break;
     case API_T_BOOL:
         api_buf_puts(b, "1, true, 0 or false");
@@ -156,25 +167,32 @@ static const char *digits(const char *s)
     return s;
 }
 
-/* A decimal number, the grammar of JSON's numbers with an optional '+' and
- * either side of the point optional: [+-](D+[.D*]|.D+)[(e|E)[+-]D+]. Of
- * what strtod takes, this leaves out blanks, hex, inf and nan, so the text
- * forms accept what the OpenAPI document's "type: number" says. */
-static bool decimal_syntax(const char *s)
+/* The end of the decimal number at s, or NULL if none starts there: the
+ * grammar of JSON's numbers with an optional '+' and either side of the
+ * point optional, [+-](D+[.D*]|.D+)[(e|E)[+-]D+]. Of what strtod takes, this
+ * leaves out blanks, hex, inf and nan, so the text forms accept what the
+ * OpenAPI document's "type: number" says. */
+static const char *decimal_end(const char *s)
 {
     s += *s == '+' || *s == '-';
     const char *int_end = digits(s), *end = int_end;
     if (*end == '.')
         end = digits(end + 1);
     if (end - s < 1 + (*int_end == '.')) /* no digit at all */
-        return false;
+        return NULL;
     if (*end == 'e' || *end == 'E') {
         const char *exp = end + 1 + (end[1] == '+' || end[1] == '-');
         end = digits(exp);
         if (end == exp)
-            return false;
+            return NULL;
     }
-    return *end == '\0';
+    return end;
+}
+
+static bool decimal_syntax(const char *s)
+{
+    const char *end = decimal_end(s);
+    return end && *end == '\0';
 }
 
 static bool parse_number(const struct api_param *p, const char *s, double *out)
@@ -187,6 +205,30 @@ static bool parse_number(const struct api_param *p, const char *s, double *out)
         return false;
     *out = x;
     return true;
+}
+
+static bool parse_int(const struct api_param *p, const char *s, double *out)
+{
+    double x;
+    if (!parse_number(p, s, &x) || x != floor(x))
+        return false;
+    *out = x;
+    return true;
+}
+
+/* "x,y,z": three finite decimal numbers, not all zero. */
+static bool parse_vec3(const char *s, double v[3])
+{
+    for (int k = 0; k < 3; k++) {
+        const char *end = decimal_end(s);
+        if (!end || *end != (k < 2 ? ',' : '\0'))
+            return false;
+        v[k] = strtod(s, NULL); /* reads the same decimal, up to end */
+        if (!isfinite(v[k]))
+            return false;
+        s = end + (k < 2);
+    }
+    return v[0] != 0 || v[1] != 0 || v[2] != 0;
 }
 
 static bool parse_enum(const struct api_param *p, const char *s, int *out)
@@ -262,6 +304,12 @@ bool api_param_parse_text(int id, const char *text, struct api_value *v, struct 
     case API_T_NUMBER:
         ok = parse_number(p, text, &x.num);
         break;
+    case API_T_INT:
+        ok = parse_int(p, text, &x.num);
+        break;
+    case API_T_VEC3:
+        ok = parse_vec3(text, x.vec);
+        break;
     case API_T_BOOL:
         ok = parse_bool(text, &x.flag);
         break;
@@ -298,6 +346,20 @@ static bool json_ints(const cJSON *j, int n, int *out)
     return true;
 }
 
+/* [x, y, z]: three finite numbers, not all zero. */
+static bool json_vec3(const cJSON *j, double v[3])
+{
+    if (!cJSON_IsArray(j) || cJSON_GetArraySize(j) != 3)
+        return false;
+    const cJSON *e = j->child;
+    for (int k = 0; k < 3; k++, e = e->next) {
+        if (!cJSON_IsNumber(e) || !isfinite(e->valuedouble))
+            return false;
+        v[k] = e->valuedouble;
+    }
+    return v[0] != 0 || v[1] != 0 || v[2] != 0;
+}
+
 /* The JSON forms of the typed rows: a string for ENUM, text forms accepted
  * for GRID and IDS4, native numbers, booleans and arrays otherwise. */
 static bool parse_json_typed(const struct api_param *p, const cJSON *j, struct api_value *x)
@@ -308,6 +370,13 @@ static bool parse_json_typed(const struct api_param *p, const cJSON *j, struct a
     case API_T_NUMBER:
         x->num = cJSON_IsNumber(j) ? j->valuedouble : NAN;
         return in_bounds(p, x->num);
+    case API_T_INT:
+        x->num = cJSON_IsNumber(j) ? j->valuedouble : NAN;
+        return in_bounds(p, x->num) && x->num == floor(x->num);
+    case API_T_VEC3:
+        if (cJSON_IsString(j))
+            return parse_vec3(j->valuestring, x->vec);
+        return json_vec3(j, x->vec);
     case API_T_BOOL:
         x->flag = cJSON_IsTrue(j);
         return cJSON_IsBool(j);

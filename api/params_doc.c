@@ -65,7 +65,7 @@ void api_params_cli_help(struct api_buf *out)
         struct api_buf line;
         api_buf_init(&line);
         api_buf_puts(&line, p->help);
-        if (p->type == API_T_NUMBER) {
+        if (p->type == API_T_NUMBER || p->type == API_T_INT) {
             api_buf_puts(&line, "; ");
             api_param_describe(id, &line);
         }
@@ -211,6 +211,18 @@ void api_param_pattern(int id, struct api_buf *out)
         pattern_re(out, p);
 }
 
+/* A decimal number (what decimal_syntax() in params.c takes), and one that
+ * is zero: VEC3's "x,y,z" is three numbers, not all zero. */
+#define DECIMAL_RE "[-+]?([0-9]+([.][0-9]*)?|[.][0-9]+)([eE][-+]?[0-9]+)?"
+#define ZERO_RE    "[-+]?(0+([.]0*)?|[.]0+)([eE][-+]?[0-9]+)?"
+
+static void vec3_text(struct api_buf *b)
+{
+    api_buf_puts(b, "\"type\":\"string\",\"pattern\":\"^" DECIMAL_RE "," DECIMAL_RE "," DECIMAL_RE
+                    "$\",\"not\":{\"type\":\"string\",\"pattern\":\"^" ZERO_RE "," ZERO_RE
+                    "," ZERO_RE "$\"}");
+}
+
 static void number_bounds(struct api_buf *b, const struct api_param *p)
 {
     if (isfinite(p->lo))
@@ -239,8 +251,12 @@ static void text_schema(struct api_buf *b, const struct api_param *p)
         choices(b, p, false);
         break;
     case API_T_NUMBER:
-        api_buf_puts(b, "\"type\":\"number\"");
+    case API_T_INT:
+        api_buf_puts(b, p->type == API_T_INT ? "\"type\":\"integer\"" : "\"type\":\"number\"");
         number_bounds(b, p);
+        break;
+    case API_T_VEC3:
+        vec3_text(b);
         break;
     case API_T_BOOL: /* an empty value is true: ?per_vertex */
         api_buf_puts(b, "\"anyOf\":[{\"type\":\"boolean\"},"
@@ -267,6 +283,16 @@ static void json_schema(struct api_buf *b, const struct api_param *p)
     case API_T_NUMBER:
         api_buf_puts(b, "\"type\":[\"number\",\"null\"]");
         number_bounds(b, p);
+        break;
+    case API_T_INT:
+        api_buf_puts(b, "\"type\":[\"integer\",\"null\"]");
+        number_bounds(b, p);
+        break;
+    case API_T_VEC3:
+        api_buf_puts(b, "\"oneOf\":[{\"$ref\":\"#/components/schemas/Vec3\",\"not\":{\"type\":"
+                        "\"array\",\"items\":{\"const\":0}}},{");
+        vec3_text(b);
+        api_buf_puts(b, "},{\"type\":\"null\"}]");
         break;
     case API_T_BOOL:
         api_buf_puts(b, "\"type\":[\"boolean\",\"null\"]");
@@ -307,13 +333,13 @@ static void default_value(struct api_buf *b, const struct api_param *p)
     if (!p->def)
         return;
     api_buf_puts(b, ",\"default\":");
-    if (p->type == API_T_NUMBER || p->type == API_T_BOOL)
+    if (p->type == API_T_NUMBER || p->type == API_T_INT || p->type == API_T_BOOL)
         api_buf_puts(b, p->def);
     else
         api_buf_json_string(b, p->def);
 }
 
-void api_param_schema_json(int id, unsigned where, struct api_buf *out)
+static void schema_described(int id, unsigned where, const char *description, struct api_buf *out)
 {
     const struct api_param *p = &api_params[id];
     api_buf_puts(out, "{");
@@ -323,7 +349,35 @@ void api_param_schema_json(int id, unsigned where, struct api_buf *out)
         text_schema(out, p);
     default_value(out, p);
     api_buf_puts(out, ",\"description\":");
-    api_buf_json_string(out, p->help);
+    api_buf_json_string(out, description);
+    api_buf_puts(out, "}");
+}
+
+void api_param_schema_json(int id, unsigned where, struct api_buf *out)
+{
+    schema_described(id, where, api_params[id].help, out);
+}
+
+/* What an alias's description says: the row it stands for. */
+static void alias_description(int id, char *out, size_t n)
+{
+    snprintf(out, n, "the same as %s", api_params[id].name);
+}
+
+static void query_parameter(struct api_buf *out, int id, const char *name, bool first)
+{
+    api_buf_puts(out, first ? "{\"name\":" : ",{\"name\":");
+    api_buf_json_string(out, name);
+    api_buf_puts(out, ",\"in\":\"query\",\"required\":false,\"description\":");
+    if (name == api_params[id].name) {
+        api_buf_json_string(out, api_params[id].help);
+    } else {
+        char same[96];
+        alias_description(id, same, sizeof same);
+        api_buf_json_string(out, same);
+    }
+    api_buf_puts(out, ",\"schema\":");
+    api_param_schema_json(id, API_IN_QUERY, out);
     api_buf_puts(out, "}");
 }
 
@@ -333,27 +387,61 @@ void api_params_query_parameters(struct api_buf *out)
     for (int id = 0, k = 0; id < API_P_COUNT; id++) {
         if (!(api_params[id].where & API_IN_QUERY))
             continue;
-        api_buf_puts(out, k++ ? ",{\"name\":" : "{\"name\":");
-        api_buf_json_string(out, api_params[id].name);
-        api_buf_puts(out, ",\"in\":\"query\",\"required\":false,\"description\":");
-        api_buf_json_string(out, api_params[id].help);
-        api_buf_puts(out, ",\"schema\":");
-        api_param_schema_json(id, API_IN_QUERY, out);
-        api_buf_puts(out, "}");
+        query_parameter(out, id, api_params[id].name, k++ == 0);
+        if (api_params[id].alias)
+            query_parameter(out, id, api_params[id].alias, false);
     }
     api_buf_puts(out, "]");
 }
 
-void api_params_object_properties(unsigned where, struct api_buf *out)
+/* One member of an object schema: the row's schema under its name; under
+ * its alias, a reference to that (self: the JSON pointer of the properties
+ * object, so that tools see one parameter with two names). */
+static void object_property(struct api_buf *out, int id, unsigned where, const char *self,
+                            bool alias, bool first)
+{
+    const struct api_param *p = &api_params[id];
+    api_buf_puts(out, first ? "" : ",");
+    api_buf_json_string(out, alias ? p->alias : p->name);
+    api_buf_puts(out, ":");
+    if (!alias) {
+        api_param_schema_json(id, where, out);
+        return;
+    }
+    char same[96];
+    alias_description(id, same, sizeof same);
+    api_buf_puts(out, "{\"$ref\":\"");
+    api_buf_puts(out, self);
+    api_buf_puts(out, p->name); /* names are [a-z_]: no escapes */
+    api_buf_puts(out, "\",\"description\":");
+    api_buf_json_string(out, same);
+    api_buf_puts(out, "}");
+}
+
+void api_params_object_properties(unsigned where, const char *self, struct api_buf *out)
 {
     api_buf_puts(out, "{");
     for (int id = 0, k = 0; id < API_P_COUNT; id++) {
         if (!(api_params[id].where & where))
             continue;
-        api_buf_puts(out, k++ ? "," : "");
-        api_buf_json_string(out, api_params[id].name);
-        api_buf_puts(out, ":");
-        api_param_schema_json(id, where, out);
+        object_property(out, id, where, self, false, k++ == 0);
+        if (api_params[id].alias && (where & API_IN_HTTP))
+            object_property(out, id, where, self, true, false);
     }
     api_buf_puts(out, "}");
+}
+
+void api_params_one_name_each(struct api_buf *out)
+{
+    api_buf_puts(out, "[");
+    for (int id = 0, k = 0; id < API_P_COUNT; id++) {
+        if (!api_params[id].alias || !(api_params[id].where & API_IN_JSON))
+            continue;
+        api_buf_puts(out, k++ ? ",{\"not\":{\"required\":[" : "{\"not\":{\"required\":[");
+        api_buf_json_string(out, api_params[id].name);
+        api_buf_puts(out, ",");
+        api_buf_json_string(out, api_params[id].alias);
+        api_buf_puts(out, "]}}");
+    }
+    api_buf_puts(out, "]");
 }

@@ -15,11 +15,15 @@
 #include "api/error.h"
 #include "api/part.h"
 #include "api/request.h"
+#include "core/approx.h"
 
 /* The solved request: what every output format is rendered from. */
 struct api_solution {
     struct ap_mesh mesh; /* a view of the request's mesh */
     struct ap_result res;
+    bool has_approx;         /* with a grid: how well it approximates the mesh */
+    struct ap_approx approx; /* core/approx.h, relative to the bbox diagonal */
+    double approx_ms;
     double solve_seconds; /* wall time of the core */
     bool ran;             /* the core was called */
 };

@@ -2,14 +2,20 @@
 # Installs the Debian packages anisoparam's build, tests and benchmarks need,
 # only those that are missing. Used by the README, .ci/run and docker/.
 #   scripts/install-deps.sh            build + tests (+ nginx for the scale-out test,
-#                                      node and npm, and `npm ci` of tests/openapi:
-#                                      the OpenAPI validators and client generator)
+#                                      Chromium for the viewer's browser test, and
+#                                      `npm ci` of tests/openapi: the OpenAPI checks)
 #   scripts/install-deps.sh --build    build only (the Dockerfile's build stage)
 #   scripts/install-deps.sh --bench    also the load generator for `make bench`
 set -eu
 
-BUILD_PKGS="build-essential pkg-config libsuitesparse-dev libopenblas-dev libmicrohttpd-dev libcjson-dev"
-TEST_PKGS="libcurl4-openssl-dev curl nginx-light"
+# libjs-three: three.js, embedded in the daemon at build time for the web
+# viewer (server/static_files.c); the runtime needs nothing of it. cairo draws
+# the pictures (api/picture*.c).
+BUILD_PKGS="build-essential pkg-config libsuitesparse-dev libopenblas-dev libmicrohttpd-dev libcjson-dev libcairo2-dev libjs-three"
+# chromium: the viewer's browser test (tests/scripts/browser.sh), which also
+# needs Node.js >= 20 and npm (playwright-core comes from npm, pinned);
+# libexpat1-dev reads the SVG pictures back in the tests.
+TEST_PKGS="libcurl4-openssl-dev curl nginx-light libexpat1-dev chromium"
 BENCH_PKGS="wrk"
 
 case "${1:-}" in
@@ -17,18 +23,16 @@ case "${1:-}" in
 --bench) PKGS="$BUILD_PKGS $TEST_PKGS $BENCH_PKGS" ;;
 *) PKGS="$BUILD_PKGS $TEST_PKGS" ;;
 esac
+# Node.js: Debian's only where there is none (a newer one may be installed
+# from elsewhere, and Debian's npm would conflict with it).
+case " $PKGS " in
+*" chromium "*) command -v node >/dev/null 2>&1 || PKGS="$PKGS nodejs npm" ;;
+esac
 
 missing=""
 for p in $PKGS; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
 done
-# node and npm: by command, since they may come from elsewhere than Debian
-# (Debian 12's nodejs 18.20 is recent enough).
-if [ "${1:-}" != "--build" ]; then
-    command -v node >/dev/null 2>&1 || missing="$missing nodejs"
-    command -v npm >/dev/null 2>&1 || missing="$missing npm"
-fi
-
 if [ -n "$missing" ]; then
     SUDO=""
     [ "$(id -u)" -eq 0 ] || SUDO="sudo"
@@ -37,9 +41,10 @@ if [ -n "$missing" ]; then
     DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends $missing
 fi
 
-# The npm packages of the OpenAPI checks, exactly as package-lock.json pins
-# them, when node_modules is missing or older than the lockfile.
-if [ "${1:-}" != "--build" ]; then
+# The npm packages of the OpenAPI checks (tests/scripts/openapi.sh), exactly
+# as tests/openapi/package-lock.json pins them, when node_modules is missing
+# or older than the lockfile. (The browser test installs its own.)
+if [ "${1:-}" != "--build" ] && command -v npm >/dev/null 2>&1; then
     dir=$(cd "$(dirname "$0")/.." && pwd)/tests/openapi
     stamp=$dir/node_modules/.package-lock.json
     if [ ! -f "$stamp" ] || [ "$dir/package-lock.json" -nt "$stamp" ]; then

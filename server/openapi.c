@@ -10,7 +10,8 @@
  * cannot drift from it: the parameters (api/param_table.h), the request
  * Content-Types (api/body_type.c), the answers' media types
  * (api/output.c), the problem codes with their HTTP statuses
- * (api/error.c), the schemes (core's ap_scheme_names) and the version.
+ * (api/error.c), the schemes (core's ap_scheme_names), the viewer's files
+ * (server/static_files.h) and the version.
  */
 #include "server/openapi.h"
 
@@ -24,6 +25,7 @@
 #include "api/output.h"
 #include "api/params.h"
 #include "core/ap.h"
+#include "server/static_files.h"
 
 __asm__(".pushsection .rodata\n"
         ".balign 16\n"
@@ -70,6 +72,14 @@ static void request_content(struct api_buf *b)
     api_buf_puts(b, "}");
 }
 
+/* Whether a media type is text (else its answers are bytes: format binary). */
+static bool textual(const char *mt)
+{
+    size_t n = strlen(mt);
+    return !strncmp(mt, "text/", 5) || !strcmp(mt, "model/obj") ||
+           (n > 4 && (!strcmp(mt + n - 4, "+xml") || !strcmp(mt + n - 5, "+json")));
+}
+
 /* The 200 answer's content: each media type of the output table once. The
  * document is the Result schema; the other formats are text, described by
  * the output= values that choose them. */
@@ -89,7 +99,9 @@ static void result_content(struct api_buf *b)
             api_buf_puts(b, ":{\"schema\":{\"$ref\":\"#/components/schemas/Result\"}}");
             continue;
         }
-        api_buf_puts(b, ":{\"schema\":{\"type\":\"string\",\"description\":\"With");
+        api_buf_puts(b, textual(mt) ? ":{\"schema\":{\"type\":\"string\",\"description\":\"With"
+                                    : ":{\"schema\":{\"type\":\"string\",\"format\":\"binary\","
+                                      "\"description\":\"With");
         for (int g = f, k = 0; g < api_output_format_count; g++)
             if (!strcmp(api_output_formats[g].media_type, mt))
                 api_buf_printf(b, "%s output=%s", k++ ? " or" : "", api_output_formats[g].what);
@@ -162,6 +174,50 @@ static bool problem_for_status(struct api_buf *b, const char *arg)
     return n > 0;
 }
 
+/* The files under /static/ (the viewer's page "/" is a path of its own). */
+static const struct {
+    const char *path, *ctype;
+} assets[] = {
+#define SRV_ASSET_ROW_(sym, path, file, ctype, cache) {path, ctype},
+    SRV_STATIC_ASSETS(SRV_ASSET_ROW_)
+#undef SRV_ASSET_ROW_
+};
+#define N_ASSETS   (sizeof assets / sizeof assets[0])
+#define STATIC_DIR "/static/"
+
+/* The asset path parameter's enum: the paths below /static/. */
+static void static_assets(struct api_buf *b)
+{
+    api_buf_puts(b, "[");
+    for (size_t i = 0, n = 0; i < N_ASSETS; i++) {
+        if (strncmp(assets[i].path, STATIC_DIR, strlen(STATIC_DIR)) != 0)
+            continue;
+        api_buf_puts(b, n++ ? "," : "");
+        api_buf_json_string(b, assets[i].path + strlen(STATIC_DIR));
+    }
+    api_buf_puts(b, "]");
+}
+
+/* The 200 answer's content under /static/: each media type once, without
+ * its parameters (charset). */
+static void static_content(struct api_buf *b)
+{
+    api_buf_puts(b, "{");
+    for (size_t i = 0, n = 0; i < N_ASSETS; i++) {
+        size_t len = strcspn(assets[i].ctype, ";");
+        bool first = strncmp(assets[i].path, STATIC_DIR, strlen(STATIC_DIR)) == 0;
+        for (size_t j = 0; j < i && first; j++)
+            first = !(strncmp(assets[j].path, STATIC_DIR, strlen(STATIC_DIR)) == 0 &&
+                      strcspn(assets[j].ctype, ";") == len &&
+                      !strncmp(assets[j].ctype, assets[i].ctype, len));
+        if (!first)
+            continue;
+        api_buf_printf(b, "%s\"%.*s\":{\"schema\":{\"type\":\"string\"}}", n++ ? "," : "", (int)len,
+                       assets[i].ctype);
+    }
+    api_buf_puts(b, "}");
+}
+
 /* The JSON the marker `name` stands for, or NULL for an unknown or bad
  * name (or no memory). */
 static cJSON *generate(const char *name)
@@ -172,13 +228,19 @@ static cJSON *generate(const char *name)
     if (!strcmp(name, "query-parameters"))
         api_params_query_parameters(&b);
     else if (!strcmp(name, "json-properties"))
-        api_params_object_properties(API_IN_JSON, &b);
+        api_params_object_properties(API_IN_JSON, "#/components/schemas/Request/properties/", &b);
     else if (!strcmp(name, "form-properties"))
-        api_params_object_properties(API_IN_FORM, &b);
+        api_params_object_properties(API_IN_FORM, "#/components/schemas/Form/properties/", &b);
+    else if (!strcmp(name, "json-one-name-each"))
+        api_params_one_name_each(&b);
     else if (!strcmp(name, "request-content"))
         request_content(&b);
     else if (!strcmp(name, "result-content"))
         result_content(&b);
+    else if (!strcmp(name, "static-assets"))
+        static_assets(&b);
+    else if (!strcmp(name, "static-content"))
+        static_content(&b);
     else if (!strcmp(name, "schemes"))
         string_list(&b, ap_scheme_names);
     else if (!strcmp(name, "problem-code"))

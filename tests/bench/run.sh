@@ -325,6 +325,7 @@ $(field write "$line") + $(field timeout "$line")")
     [ "$drc" -eq 0 ] || echo "bench: anisoparamd exited $drc after SIGTERM" >&2
 fi
 
+. "$root/tests/bench/field.sh"
 # issue 10: approximation figures and the auto search
 sh "$root/tests/bench/auto.sh" || failed=1
 

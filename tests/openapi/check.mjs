@@ -188,7 +188,9 @@ async function main() {
     const j = await jsonAgreement(main, open, f.tiny, f.tinyJson, f.tinyJson.faces.length);
     none(j.problems, `the JSON request schema and the server agree on ${j.count} documents`);
     for (const where of ["query", "form"]) {
-      const t = await textAgreement(main, open, f.tiny, where);
+      const notes = [];
+      const t = await textAgreement(main, open, f.tiny, where, notes);
+      for (const n of notes) note(n);
       none(t.problems, `the ${where} parameter schemas and the server agree on ${t.count} values`);
     }
     if (RECORD) recorded(contract, RECORD);

@@ -10,7 +10,7 @@
 # Needs node >= 18.17 and npm, and the packages pinned by
 # tests/openapi/package-lock.json in tests/openapi/node_modules
 # (scripts/install-deps.sh runs npm ci). Without node or npm the checks are
-# skipped with a message. If the packages are missing or older than the
+# skipped with a message, except under CI ($CI set), where that fails. If the packages are missing or older than the
 # lockfile, they are installed from npm's cache (npm ci --offline, no
 # network); if that fails, the test fails and says what to run.
 #
@@ -22,13 +22,18 @@ case $BUILD in /*) ;; *) BUILD=$PWD/$BUILD ;; esac
 DIR=$ROOT/tests/openapi
 
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+    if [ -n "${CI:-}" ]; then
+        echo "not ok 1 - the OpenAPI checks need node and npm (scripts/install-deps.sh installs them)"
+        echo "0 passed, 1 failed"
+        exit 1
+    fi
     echo "# openapi: skipped: node and npm are not installed (scripts/install-deps.sh installs them)"
-    echo "0 passed, 0 failed"
+    echo "0 passed, 0 failed, 1 skipped"
     exit 0
 fi
 if ! node -e 'const [a, b] = process.versions.node.split(".").map(Number); process.exit(a > 18 || (a === 18 && b >= 17) ? 0 : 1)'; then
     echo "# openapi: skipped: node $(node --version) is older than 18.17"
-    echo "0 passed, 0 failed"
+    echo "0 passed, 0 failed, 1 skipped"
     exit 0
 fi
 stamp=$DIR/node_modules/.package-lock.json

@@ -4,6 +4,7 @@
 #include "tests/support/http_client.h"
 
 #include <arpa/inet.h>
+#include <ctype.h>
 #include <cjson/cJSON.h>
 #include <curl/curl.h>
 #include <errno.h>
@@ -268,14 +269,28 @@ void http_resp_free(struct http_resp *r)
 }
 
 /* With $AP_HTTP_RECORD naming a directory, every answer http_do() gets is
- * written there as one JSON file: method, path, status, the headers the
- * OpenAPI document declares, and the body (up to RECORD_MAX bytes of text),
- * so that tests/scripts/openapi.sh checks what every HTTP test received
- * against the document. Best effort: a file that cannot be written is
- * skipped. */
+ * written there as one JSON file: method, path, status, every header (names
+ * lower-cased) and the body (up to RECORD_MAX bytes of text), so that
+ * tests/scripts/openapi.sh checks what every HTTP test received against the
+ * OpenAPI document. Best effort: a file that cannot be written is skipped. */
 #define RECORD_MAX ((size_t)4 << 20)
 
-static void record_answer(const struct http_req *q, const struct http_resp *r)
+static void record_headers(CURL *c, cJSON *h)
+{
+    struct curl_header *prev = NULL, *e;
+    while ((e = curl_easy_nextheader(c, CURLH_HEADER, -1, prev)) != NULL) {
+        char name[128];
+        size_t k = 0;
+        for (; e->name[k] && k + 1 < sizeof name; k++)
+            name[k] = (char)tolower((unsigned char)e->name[k]);
+        name[k] = '\0';
+        if (!cJSON_GetObjectItemCaseSensitive(h, name))
+            cJSON_AddStringToObject(h, name, e->value);
+        prev = e;
+    }
+}
+
+static void record_answer(CURL *c, const struct http_req *q, const struct http_resp *r)
 {
     static atomic_int seq;
     const char *dir = getenv("AP_HTTP_RECORD");
@@ -286,13 +301,7 @@ static void record_answer(const struct http_req *q, const struct http_resp *r)
     cJSON_AddStringToObject(j, "method", method);
     cJSON_AddStringToObject(j, "path", q->path);
     cJSON_AddNumberToObject(j, "status", (double)r->status);
-    cJSON *h = cJSON_AddObjectToObject(j, "headers");
-    if (r->content_type[0])
-        cJSON_AddStringToObject(h, "content-type", r->content_type);
-    if (r->retry_after[0])
-        cJSON_AddStringToObject(h, "retry-after", r->retry_after);
-    if (r->allow[0])
-        cJSON_AddStringToObject(h, "allow", r->allow);
+    record_headers(c, cJSON_AddObjectToObject(j, "headers"));
     bool text = r->len <= RECORD_MAX && memchr(r->body, '\0', r->len) == NULL;
     if (text)
         cJSON_AddStringToObject(j, "body", r->body);
@@ -382,10 +391,10 @@ bool http_do(const struct http_daemon *d, const struct http_req *q, struct http_
     r->uploaded = (long long)up;
     r->body = sink.data ? sink.data : strdup("");
     r->len = sink.len;
+    record_answer(c, q, r);
     curl_slist_free_all(h);
     curl_mime_free(mime);
     curl_easy_cleanup(c);
-    record_answer(q, r);
     return rc == CURLE_OK;
 }
 

@@ -14,16 +14,29 @@ import { form, request } from "./http.mjs";
 const T = "/v1/parameterize";
 const SEMANTIC = new Set(["directions_count", "grid_too_large"]);
 
+// Disagreements no schema can remove, reported as notes: a regular
+// expression cannot tell a decimal that overflows a double from one that
+// does not (a JSON number or a typed text number can: they are numbers).
+const KNOWN = [
+  { where: /^(query|form) (picture_view|view)$/, value: "1e400,0,0",
+    reason: "x,y,z text: a component that overflows a double (1e400) matches the pattern; the server refuses it as not finite" },
+];
+const known = (where, value) => KNOWN.find((k) => k.where.test(where) && k.value === value);
+
 const ones = (n, v) => Array.from({ length: n }, () => v);
 export function jsonProbes(nfaces) {
   return [null, true, false, 0, -1, 0.5, 1, 2, 2.5, 1e300, "", "2", "1", "abc", "2x2", "0x0", "1x5",
     "16x16", "2X3", "007x3", "99999999999x2", "0,1,2,3", "0,2,8,6", "0,1,2", "0,1,2,99999999999",
-    "clamped", "uniform", "floater1997", "json", "mesh", [], [2, 2], [0, 0], [-1, 5], [2.5, 2],
+    "clamped", "uniform", "floater1997", "json", "mesh", "uv", "texture", "beta", "1,0,0", "0,0,0", "1,0",
+    16, 64, 64.5, 4096, 100000, [1, 0, 0], [0, 0, 0], [0, -0, 0], [1, 0], [1e-300, 0, 0],
+    [], [2, 2], [0, 0], [-1, 5], [2.5, 2],
     [2, 2, 2], ["2", "2"], [2147483647, 2], [0, 2, 8, 6], [0, 1, 2, -1], [0, 1, 2, 2147483648],
     [0, 1, 2, 3.5], {}, ones(nfaces, [1, 0, 0]), ones(nfaces, [1, 0]), [[1, 0, 0]], ones(nfaces, ["a", 0, 0])];
 }
 
-export const TEXT_PROBES = ["", "0", "-1", "0.5", ".5", "5.", "1", "2", "2.5", "1e300", "1e", " 2", "2 ",
+export const TEXT_PROBES = ["", "0", "-1", "0.5", ".5", "5.", "1", "2", "2.5", "1e300", "1e400", "1e", " 2", "2 ",
+  "16", "64", "64.0", "64.5", "1e2", "4096", "100000", "1,0,0", "0,0,0", "0,-0.0,0e3", "1, 0,0", "1,0", "1,0,0,0",
+  ".5,+1,2e-1", "a,b,c", "0x1,0,0", "1e400,0,0", "uv", "texture", "stretch", "auto",
   "0x10", "inf", "nan", "abc", "true", "false", "TRUE", "2x2", "0x0", "1x5", "16x16", "2X3", "007x3",
   "99999999999x2", "2147483647x2", "0,1,2,3", "0,2,8,6", "0,1,2", "0,1,2,99999999999", "clamped",
   "uniform", "json", "obj", "mesh", "grid"];
@@ -75,7 +88,7 @@ export async function jsonAgreement(base, contract, tiny, tinyJson, nfaces) {
   // (directions_count, beyond any schema): only the right length probes items.
   const probes = (name) => jsonProbes(nfaces).filter((v) => name !== "directions" || !Array.isArray(v) || v.length === nfaces || v.length === 1);
   for (const [name] of props) for (const v of probes(name)) cases.push([name, { obj: tiny, [name]: v }]);
-  const docs = [{}, { obj: tiny, mesh: tinyJson }, { mesh: null }, { obj: null }, { obj: 5 }, { obj: tiny, nope: 1 },
+  const docs = [{}, { obj: tiny, mesh: tinyJson }, { obj: tiny, size: 64 }, { obj: tiny, size: 64, picture_size: 64 }, { mesh: null }, { obj: null }, { obj: 5 }, { obj: tiny, nope: 1 },
     { mesh: { ...tinyJson, colour: "red" } }, { mesh: { vertices: tinyJson.vertices, faces: [[0, 1]] } },
     { mesh: { vertices: [[0, 0]], faces: [[0, 0, 0]] } }, { mesh: { vertices: [[0, 0, "a"]], faces: [] } },
     { mesh: { vertices: tinyJson.vertices, faces: [[0, 1, -1], ...tinyJson.faces.slice(1)] } },
@@ -94,7 +107,7 @@ export async function jsonAgreement(base, contract, tiny, tinyJson, nfaces) {
 }
 
 // A text parameter: the query string (in: query) or a multipart field.
-export async function textAgreement(base, contract, tiny, where) {
+export async function textAgreement(base, contract, tiny, where, notes = []) {
   const post = contract.doc.paths[T].post;
   const entries = where === "query"
     ? post.parameters.map((p) => [p.name, p.schema])
@@ -114,7 +127,10 @@ export async function textAgreement(base, contract, tiny, where) {
   const problems = [];
   cases.forEach(([name, schema, text], i) => {
     const schemaOk = readings(text).some((v) => contract.errors(schema, v).length === 0);
-    if (schemaOk !== results[i].accepted) problems.push(disagreement(`${where} ${name}`, text, schemaOk, results[i]));
+    if (schemaOk === results[i].accepted) return;
+    const k = known(`${where} ${name}`, text);
+    if (k) notes.push(`known: ${where} ${name} = ${JSON.stringify(text)}: ${k.reason}`);
+    else problems.push(disagreement(`${where} ${name}`, text, schemaOk, results[i]));
   });
   return { problems, count: cases.length };
 }

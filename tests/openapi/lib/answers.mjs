@@ -17,7 +17,13 @@ export function mainCases(f) {
     what: "the route", status: 200, send: (u) => request(u, m, path),
   }));
   return [
-    ...["/livez", "/readyz", "/metrics", "/v1/version", "/v1/openapi.json"].flatMap(get),
+    ...["/livez", "/readyz", "/metrics", "/v1/version", "/v1/openapi.json", "/", "/static/main.js",
+      "/static/viewer.css", "/static/icon.svg"].flatMap(get),
+    { what: "If-None-Match with the current ETag", status: 304, send: async (u) => {
+      const etag = (await request(u, "HEAD", "/static/icon.svg")).headers.etag;
+      return request(u, "GET", "/static/icon.svg", { headers: { "If-None-Match": etag } });
+    } },
+    { what: "a file the viewer does not have", status: 404, code: "not_found", send: (u) => request(u, "GET", "/static/nope.js") },
     { what: "JSON with obj text, no grid, no field", status: 200,
       send: (u) => request(u, "POST", T, json({ obj: f.tiny })),
       body: (d) => [d.grid === null || "grid is not null", d.beta_max.median === null || "median is not null",
@@ -47,6 +53,10 @@ export function mainCases(f) {
       send: (u) => request(u, "POST", T, { ...obj(f.tiny), headers: { "Content-Type": "model/obj", Accept: "model/obj" } }) },
     { what: "output=grid: the grid as OBJ", status: 200, ctype: "model/obj",
       send: (u) => request(u, "POST", `${T}?output=grid&grid=4x4`, obj(f.tiny)) },
+    { what: "Accept: image/svg+xml, the uv picture", status: 200, ctype: "image/svg+xml",
+      send: (u) => request(u, "POST", `${T}?output=picture&size=64`, { ...obj(f.tiny), headers: { "Content-Type": "model/obj", Accept: "image/svg+xml" } }) },
+    { what: "Accept: image/png, the texture picture", status: 200, ctype: "image/png",
+      send: (u) => request(u, "POST", `${T}?picture=texture&picture_size=64&view=0,0,1`, { ...obj(f.tiny), headers: { "Content-Type": "model/obj", Accept: "image/png" } }) },
     { what: "GET on an unknown path", status: 404, code: "not_found", send: (u) => request(u, "GET", "/nowhere") },
     { what: "HEAD on an unknown path", status: 404, send: (u) => request(u, "HEAD", "/v2/parameterize") },
     { what: "GET on the POST route", status: 405, code: "method_not_allowed", send: (u) => request(u, "GET", T) },
@@ -64,7 +74,7 @@ export function mainCases(f) {
     { what: "an unknown member", status: 400, code: "bad_parameter", send: (u) => request(u, "POST", T, json({ obj: f.tiny, bta: 1 })) },
     { what: "no mesh", status: 400, code: "missing_mesh", send: (u) => request(u, "POST", T, json({ beta: 1 })) },
     { what: "a grid over --max-grid", status: 400, code: "grid_too_large", send: (u) => request(u, "POST", `${T}?grid=100x100`, obj(f.tiny)) },
-    { what: "Accept that admits nothing", status: 406, code: "not_acceptable", send: (u) => request(u, "POST", T, { ...obj(f.tiny), headers: { "Content-Type": "model/obj", Accept: "image/png" } }) },
+    { what: "Accept that admits nothing", status: 406, code: "not_acceptable", send: (u) => request(u, "POST", T, { ...obj(f.tiny), headers: { "Content-Type": "model/obj", Accept: "text/csv" } }) },
     { what: "no Content-Length, not chunked", status: 411, code: "length_required",
       send: (u) => raw(u, "POST", T, `POST ${T} HTTP/1.1\r\nHost: x\r\nContent-Type: model/obj\r\nConnection: close\r\n\r\n`) },
     { what: "Content-Length over --max-body", status: 413, code: "body_too_large",

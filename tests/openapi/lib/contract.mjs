@@ -98,11 +98,36 @@ export class Contract {
     return obj;
   }
 
+  // The path item a request path falls under: the path itself, or a
+  // templated one ("/static/{asset}", whose parameter may span segments, as
+  // routes.h documents a tree of files), with its parameters' values.
+  findPath(pathname) {
+    if (this.doc.paths[pathname]) return { key: pathname, values: {} };
+    for (const key of Object.keys(this.doc.paths)) {
+      const names = [];
+      const re = key.replace(/[.*+?^$()|[\]\\]/g, "\\$&").replace(/\{([^}]+)\}/g, (_, n) => {
+        names.push(n);
+        return "(.+)";
+      });
+      const m = names.length ? new RegExp(`^${re}$`).exec(pathname) : null;
+      if (m) return { key, values: Object.fromEntries(names.map((n, i) => [n, decodeURIComponent(m[i + 1])])) };
+    }
+    return { key: pathname, values: {} };
+  }
+
   // The response object for an answer, or {error}. `where` names it.
   findResponse(method, path, status) {
-    const pathname = path.split("?")[0];
+    const { key, values } = this.findPath(path.split("?")[0]);
+    const pathname = key;
     const item = this.doc.paths[pathname];
     const op = item?.[method.toLowerCase()];
+    if (op && status < 400) {
+      // a path parameter of a success is one the document admits
+      for (const p of (op.parameters ?? []).map((x) => this.resolve(x)).filter((x) => x.in === "path")) {
+        const errs = this.errors(p.schema ?? {}, values[p.name]);
+        if (errs.length) return { error: `path parameter ${p.name} = ${values[p.name]}: ${errs.join("; ")}` };
+      }
+    }
     if (op) {
       const r = op.responses[String(status)] ?? op.responses[`${String(status)[0]}XX`];
       if (!r) return { error: `status ${status} is not documented for ${method} ${pathname}` };
