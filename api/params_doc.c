@@ -10,6 +10,8 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "core/field.h"
+
 #define HELP_INDENT 22
 #define HELP_WIDTH  100
 
@@ -43,7 +45,7 @@ static void cli_flag(struct api_buf *b, const struct api_param *p, size_t *col)
     api_buf_puts(b, "  --");
     for (const char *c = p->name; *c; c++)
         api_buf_append(b, *c == '_' ? "-" : c, 1);
-    if (p->type != API_T_BOOL)
+    if (p->type != API_T_BOOL && p->type != API_T_SMOOTH)
         api_buf_printf(b, " %s", p->metavar ? p->metavar : "VALUE");
     *col = b->len - start;
     if (*col + 1 < HELP_INDENT) {
@@ -69,7 +71,7 @@ void api_params_cli_help(struct api_buf *out)
             api_buf_puts(&line, "; ");
             api_param_describe(id, &line);
         }
-        if (p->def && p->type != API_T_BOOL)
+        if (p->def && p->type != API_T_BOOL && p->type != API_T_SMOOTH)
             api_buf_printf(&line, " (default %s)", p->def);
         wrap(out, line.data ? line.data : "", col);
         api_buf_free(&line);
@@ -243,6 +245,90 @@ static void choices(struct api_buf *b, const struct api_param *p, bool nullable)
     api_buf_puts(b, nullable ? ",null]" : "]");
 }
 
+/* ------------------------------------------------- field generators */
+
+/* The arguments each generator takes (api/field_spec.c reads them). */
+enum field_args { ARGS_NONE, ARGS_POINT, ARGS_VERTEX, ARGS_QUANTILE };
+
+static enum field_args field_args(enum ap_field_kind k)
+{
+    switch (k) {
+    case AP_FIELD_CONSTANT:
+    case AP_FIELD_RADIAL_POINT:
+        return ARGS_POINT;
+    case AP_FIELD_RADIAL_VERTEX:
+        return ARGS_VERTEX;
+    case AP_FIELD_FEATURE:
+        return ARGS_QUANTILE;
+    default:
+        return ARGS_NONE;
+    }
+}
+
+/* Blanks as api_is_blank() takes them, around the arguments; in JSON. */
+#define BLANKS "[ \\t\\r\\f\\u000b]*"
+#define ARG    BLANKS DECIMAL_RE BLANKS
+
+/* "NAME" or "NAME:ARGS", one alternative per generator. A quantile's (0, 1)
+ * is beyond a regular expression: the description says it. */
+static void field_text(struct api_buf *b)
+{
+    api_buf_puts(b, "\"type\":\"string\",\"pattern\":\"");
+    for (int k = 0; k < AP_FIELD_KIND_COUNT; k++) {
+        api_buf_printf(b, "%s^%s", k ? "|" : "", ap_field_kind_name((enum ap_field_kind)k));
+        switch (field_args((enum ap_field_kind)k)) {
+        case ARGS_POINT:
+            api_buf_puts(b, ":" ARG "," ARG "," ARG);
+            break;
+        case ARGS_VERTEX: /* an id: what api_scan_llong takes, and is in [0, INT_MAX] */
+            api_buf_puts(b, ":" BLANKS "([+]?");
+            uint_range_re(b, 0, INT_MAX);
+            api_buf_puts(b, "|-0+)" BLANKS);
+            break;
+        case ARGS_QUANTILE:
+            api_buf_puts(b, "(:" ARG ")?");
+            break;
+        default:
+            break;
+        }
+        api_buf_puts(b, "$");
+    }
+    api_buf_puts(b, "\"");
+}
+
+/* {"generator": NAME, ...} with the member NAME needs; other members are
+ * ignored. */
+static void field_object(struct api_buf *b)
+{
+    static const char *const args[] = {
+        [ARGS_POINT] = "\"point\":{\"$ref\":\"#/components/schemas/Vec3\"}",
+        [ARGS_VERTEX] = "\"vertex\":{\"type\":\"integer\",\"minimum\":0,\"maximum\":2147483647}",
+        [ARGS_QUANTILE] = "\"quantile\":{\"type\":\"number\",\"exclusiveMinimum\":0,"
+                          "\"exclusiveMaximum\":1}",
+    };
+    static const char *const needed[] = {[ARGS_POINT] = "point", [ARGS_VERTEX] = "vertex"};
+    api_buf_puts(b, "\"type\":\"object\",\"required\":[\"generator\"],\"properties\":{"
+                    "\"generator\":{\"enum\":[");
+    for (int k = 0; k < AP_FIELD_KIND_COUNT; k++) {
+        api_buf_puts(b, k ? "," : "");
+        api_buf_json_string(b, ap_field_kind_name((enum ap_field_kind)k));
+    }
+    api_buf_puts(b, "]}},\"allOf\":[");
+    for (int k = 0, n = 0; k < AP_FIELD_KIND_COUNT; k++) {
+        enum field_args a = field_args((enum ap_field_kind)k);
+        if (a == ARGS_NONE)
+            continue;
+        api_buf_printf(b,
+                       "%s{\"if\":{\"properties\":{\"generator\":{\"const\":\"%s\"}}},"
+                       "\"then\":{\"properties\":{%s}",
+                       n++ ? "," : "", ap_field_kind_name((enum ap_field_kind)k), args[a]);
+        if (a < (int)(sizeof needed / sizeof needed[0]) && needed[a])
+            api_buf_printf(b, ",\"required\":[\"%s\"]", needed[a]);
+        api_buf_puts(b, "}}");
+    }
+    api_buf_puts(b, "]");
+}
+
 /* A value as text: the query string, a multipart field. */
 static void text_schema(struct api_buf *b, const struct api_param *p)
 {
@@ -259,8 +345,12 @@ static void text_schema(struct api_buf *b, const struct api_param *p)
         vec3_text(b);
         break;
     case API_T_BOOL: /* an empty value is true: ?per_vertex */
+    case API_T_SMOOTH:
         api_buf_puts(b, "\"anyOf\":[{\"type\":\"boolean\"},"
                         "{\"type\":\"string\",\"enum\":[\"1\",\"0\",\"\"]}]");
+        break;
+    case API_T_FIELD:
+        field_text(b);
         break;
     case API_T_GRID:
     case API_T_IDS4:
@@ -296,6 +386,19 @@ static void json_schema(struct api_buf *b, const struct api_param *p)
         break;
     case API_T_BOOL:
         api_buf_puts(b, "\"type\":[\"boolean\",\"null\"]");
+        break;
+    case API_T_SMOOTH: /* exactly {"weight": W}: no other member */
+        api_buf_puts(b, "\"oneOf\":[{\"type\":\"boolean\"},{\"type\":\"object\","
+                        "\"required\":[\"weight\"],\"additionalProperties\":false,"
+                        "\"properties\":{\"weight\":{\"type\":\"number\",\"exclusiveMinimum\":0}}},"
+                        "{\"type\":\"null\"}]");
+        break;
+    case API_T_FIELD:
+        api_buf_puts(b, "\"oneOf\":[{");
+        field_text(b);
+        api_buf_puts(b, "},{");
+        field_object(b);
+        api_buf_puts(b, "},{\"type\":\"null\"}]");
         break;
     case API_T_GRID:
         api_buf_printf(b,

@@ -13,13 +13,15 @@
 #include "api/body_type.h"
 #include "api/buf.h"
 #include "api/error.h"
+#include "api/field_stage.h"
 #include "api/part.h"
 #include "api/request.h"
 #include "core/approx.h"
 
 /* The solved request: what every output format is rendered from. */
 struct api_solution {
-    struct ap_mesh mesh; /* a view of the request's mesh */
+    struct ap_mesh mesh;         /* a view of the request's mesh */
+    struct api_field_used field; /* the direction field used (api/field_stage.h) */
     struct ap_result res;
     bool has_approx;         /* with a grid: how well it approximates the mesh */
     struct ap_approx approx; /* core/approx.h, relative to the bbox diagonal */

@@ -8,7 +8,7 @@
  * [R04]    S. Rusinkiewicz, "Estimating curvatures and their derivatives on
  *          triangle meshes", 3DPVT 2004.
  * [G]      I. Guskov, "An anisotropic mesh parameterization scheme", §3, Fig. 6.
- * [N]      shared/PAPER-NOTES.md "Direction field".
+ * [N]      docs/conventions.md "Direction field".
  *
  * A field h is 3*nf doubles, one 3D vector per face in the mesh's coordinates
  * ([N]: projected onto the face plane by whoever reads it). Its sign does not
@@ -61,6 +61,12 @@ void ap_field_singularities_free(struct ap_field_singularities *s); /* NULL-safe
  * counts. Independent of the sign and length of every vector. */
 enum ap_status ap_field_energy(const struct ap_mesh *m, const double *h, double *energy,
                                struct ap_error *err);
+
+/* Both of the above in one pass over the mesh (either pointer may be NULL):
+ * the energy into *energy and the singularities into *sing, which then owns
+ * its arrays. On failure neither is written. */
+enum ap_status ap_field_measure(const struct ap_mesh *m, const double *h, double *energy,
+                                struct ap_field_singularities *sing, struct ap_error *err);
 
 /* ------------------------------------------------------------ smoothing */
 

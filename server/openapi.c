@@ -25,6 +25,7 @@
 #include "api/output.h"
 #include "api/params.h"
 #include "core/ap.h"
+#include "core/field.h"
 #include "server/static_files.h"
 
 __asm__(".pushsection .rodata\n"
@@ -116,6 +117,19 @@ static void string_list(struct api_buf *b, const char *const *names)
     for (int i = 0; names[i]; i++) {
         api_buf_puts(b, i ? "," : "");
         api_buf_json_string(b, names[i]);
+    }
+    api_buf_puts(b, "]");
+}
+
+/* The names of enum ap_field_source, in order (the core names them up to
+ * the first value it calls "unknown"). */
+static void field_sources(struct api_buf *b)
+{
+    api_buf_puts(b, "[");
+    for (int s = 0; s < 16 && strcmp(ap_field_source_name((enum ap_field_source)s), "unknown");
+         s++) {
+        api_buf_puts(b, s ? "," : "");
+        api_buf_json_string(b, ap_field_source_name((enum ap_field_source)s));
     }
     api_buf_puts(b, "]");
 }
@@ -243,6 +257,8 @@ static cJSON *generate(const char *name)
         static_content(&b);
     else if (!strcmp(name, "schemes"))
         string_list(&b, ap_scheme_names);
+    else if (!strcmp(name, "field-sources"))
+        field_sources(&b);
     else if (!strcmp(name, "problem-code"))
         problem_code(&b);
     else if (!strncmp(name, "problem:", strlen("problem:")))

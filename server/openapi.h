@@ -26,6 +26,7 @@ const char *srv_openapi_template(size_t *len);
  *   static-assets      the /static/ files            (server/static_files.h)
  *   static-content     their media types
  *   schemes            Scheme.enum                   (ap_scheme_names)
+ *   field-sources      Field.source's enum           (ap_field_source_name)
  *   version            info.version                  (AP_VERSION) */
 char *srv_openapi_build(size_t *len);
 

@@ -185,7 +185,9 @@ async function main() {
     for (const c of await timeoutCases(slow)) checkCase(contract, c, c.answer);
 
     const open = new Contract(doc, { strict: false });
-    const j = await jsonAgreement(main, open, f.tiny, f.tinyJson, f.tinyJson.faces.length);
+    const jnotes = [];
+    const j = await jsonAgreement(main, open, f.tiny, f.tinyJson, f.tinyJson.faces.length, jnotes);
+    for (const n of jnotes) note(n);
     none(j.problems, `the JSON request schema and the server agree on ${j.count} documents`);
     for (const where of ["query", "form"]) {
       const notes = [];
