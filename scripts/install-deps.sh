@@ -5,7 +5,8 @@
 #                                      Chromium for the viewer's browser test, and
 #                                      `npm ci` of tests/openapi: the OpenAPI checks)
 #   scripts/install-deps.sh --build    build only (the Dockerfile's build stage)
-#   scripts/install-deps.sh --bench    also the load generator for `make bench`
+#   scripts/install-deps.sh --bench    also the load generator and CGAL (the reference
+#                                      point) for `make bench`
 set -eu
 
 # libjs-three: three.js, embedded in the daemon at build time for the web
@@ -16,7 +17,7 @@ BUILD_PKGS="build-essential pkg-config libsuitesparse-dev libopenblas-dev libmic
 # needs Node.js >= 20 and npm (playwright-core comes from npm, pinned);
 # libexpat1-dev reads the SVG pictures back in the tests.
 TEST_PKGS="libcurl4-openssl-dev curl nginx-light libexpat1-dev chromium"
-BENCH_PKGS="wrk"
+BENCH_PKGS="wrk libcgal-dev libeigen3-dev libgmp-dev libmpfr-dev"
 
 case "${1:-}" in
 --build) PKGS="$BUILD_PKGS" ;;
