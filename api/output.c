@@ -13,9 +13,9 @@
  */
 #include "api/output.h"
 
-#include <ctype.h>
 #include <string.h>
 
+#include "api/body_type.h"
 #include "api/mesh_io.h"
 #include "api/picture.h"
 #include "api/result_json.h"
@@ -135,16 +135,11 @@ const int api_output_format_count = (int)(sizeof api_output_formats / sizeof api
 const char *const api_output_names[] = {"json", "obj", "mesh", "grid", "field", "picture", NULL};
 static const char *const output_what[] = {"json", "mesh", "mesh", "grid", "field", "picture"};
 
-/* The media type of an Accept element, lower-cased, without parameters. */
+/* The media type of an Accept element (lower-cased, without parameters);
+ * returns the next element, or NULL after the last. */
 static const char *media_range(const char *p, char *out, size_t n)
 {
-    size_t k = 0;
-    while (*p == ' ' || *p == '\t')
-        p++;
-    for (; *p && *p != ';' && *p != ',' && k + 1 < n; p++)
-        if (*p != ' ' && *p != '\t')
-            out[k++] = (char)tolower((unsigned char)*p);
-    out[k] = '\0';
+    api_media_type(p, out, n);
     p = strchr(p, ',');
     return p ? p + 1 : NULL;
 }

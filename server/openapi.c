@@ -82,8 +82,8 @@ static bool textual(const char *mt)
 }
 
 /* The 200 answer's content: each media type of the output table once. The
- * document is the Result schema; the other formats are text, described by
- * the output= values that choose them. */
+ * document is the Result schema; the other formats are strings (text, or
+ * bytes: format binary), described by the output= values that choose them. */
 static void result_content(struct api_buf *b)
 {
     api_buf_puts(b, "{");
