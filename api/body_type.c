@@ -12,15 +12,12 @@
 #include <string.h>
 
 const struct api_body_type api_body_types[] = {
-    {"application/json", API_BODY_JSON},
-    {"model/obj", API_BODY_OBJ},
-    {"text/x-obj", API_BODY_OBJ},
-    {"application/x-tgif", API_BODY_OBJ},
-    {"text/plain", API_BODY_MESH},
-    {"application/octet-stream", API_BODY_MESH},
-    {"model/off", API_BODY_MESH},
-    {"text/x-off", API_BODY_MESH},
-    {"multipart/form-data", API_BODY_MULTIPART},
+    {"application/json", API_BODY_JSON}, {"model/obj", API_BODY_OBJ},
+    {"text/x-obj", API_BODY_OBJ},        {"application/x-tgif", API_BODY_OBJ},
+    {"text/plain", API_BODY_MESH},       {"application/octet-stream", API_BODY_MESH},
+    {"model/off", API_BODY_MESH},        {"text/x-off", API_BODY_MESH},
+    {"model/x-ply", API_BODY_MESH},      {"model/ply", API_BODY_MESH},
+    {"application/ply", API_BODY_MESH},  {"multipart/form-data", API_BODY_MULTIPART},
 };
 const int api_body_type_count = (int)(sizeof api_body_types / sizeof api_body_types[0]);
 

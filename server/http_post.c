@@ -20,11 +20,14 @@ static bool negotiate(struct request *rq, struct MHD_Connection *conn, struct ap
 {
     const char *accept = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "Accept");
     const char *output = MHD_lookup_connection_value(conn, MHD_GET_ARGUMENT_KIND, "output");
-    struct api_value v;
-    memset(&v, 0, sizeof v);
-    if (output && !api_param_parse_text(API_P_OUTPUT, output, &v, err))
+    const char *format = MHD_lookup_connection_value(conn, MHD_GET_ARGUMENT_KIND, "format");
+    struct api_value o, f;
+    memset(&o, 0, sizeof o);
+    memset(&f, 0, sizeof f);
+    if ((output && !api_param_parse_text(API_P_OUTPUT, output, &o, err)) ||
+        (format && !api_param_parse_text(API_P_FORMAT, format, &f, err)))
         return false;
-    rq->format = api_output_negotiate(output ? v.index : -1, accept, err);
+    rq->format = api_output_negotiate(output ? o.index : -1, format ? f.index : -1, accept, err);
     return rq->format >= 0;
 }
 
@@ -192,6 +195,7 @@ static struct srv_job *make_job(struct request *rq)
     j->in.limits.max_vertices = s->cfg.max_vertices;
     j->in.limits.max_grid_rows = s->cfg.max_grid[0];
     j->in.limits.max_grid_cols = s->cfg.max_grid[1];
+    j->in.exec = &s->exec.exec;
     j->in.instance = j->instance;
     return j;
 }

@@ -60,6 +60,7 @@ function files() {
     directionsJson: directions.trim().split("\n").map((l) => l.trim().split(/\s+/).map(Number)),
     patch: read("examples/patch.obj"),
     squareOff: read("tests/data/api_square.off"),
+    plyBinary: fs.readFileSync(path.join(ROOT, "tests/data/ply_square_binary_le.ply")),
     malformed: read("tests/data/http_malformed.obj"),
     badIndex: read("tests/data/http_bad_index.obj"),
     zeroArea: read("tests/data/http_zero_area.obj"),
