@@ -114,11 +114,22 @@ void api_params_cli_help(struct api_buf *out);
  * JSON Schema 2020-12), with its bounds, default and description. */
 void api_param_schema_json(int id, unsigned where, struct api_buf *out);
 
+/* The regular expression (anchored; ECMA-262 and POSIX ERE alike) of the
+ * text forms of a GRID or IDS4 row: exactly the texts that parse. Nothing
+ * for the other types. */
+void api_param_pattern(int id, struct api_buf *out);
+
 /* The OpenAPI pieces: the query parameter objects of POST /v1/parameterize
- * (a JSON array), and the "properties" object of the JSON document
- * (API_IN_JSON) or of the multipart form (API_IN_FORM). */
+ * (a JSON array; an alias is a parameter of its own), and the "properties"
+ * object of the JSON document (API_IN_JSON) or of the multipart form
+ * (API_IN_FORM), in which an alias is {"$ref": self + name} (self: the
+ * JSON pointer of that properties object, ending in '/'). */
 void api_params_query_parameters(struct api_buf *out);
-void api_params_object_properties(unsigned where, struct api_buf *out);
+void api_params_object_properties(unsigned where, const char *self, struct api_buf *out);
+/* The JSON document takes a row by its name or its alias, not both: one
+ * {"not": {"required": [name, alias]}} per row with an alias (a JSON array,
+ * possibly empty). */
+void api_params_one_name_each(struct api_buf *out);
 
 /* The values of every row, with the defaults parsed in. */
 void api_values_init(struct api_value v[API_P_COUNT]);

@@ -2,7 +2,8 @@
 # Installs the Debian packages anisoparam's build, tests and benchmarks need,
 # only those that are missing. Used by the README, .ci/run and docker/.
 #   scripts/install-deps.sh            build + tests (+ nginx for the scale-out test,
-#                                      Chromium for the viewer's browser test)
+#                                      Chromium for the viewer's browser test, and
+#                                      `npm ci` of tests/openapi: the OpenAPI checks)
 #   scripts/install-deps.sh --build    build only (the Dockerfile's build stage)
 #   scripts/install-deps.sh --bench    also the load generator and CGAL (the reference
 #                                      point) for `make bench`
@@ -34,10 +35,22 @@ missing=""
 for p in $PKGS; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
 done
-[ -z "$missing" ] && exit 0
+if [ -n "$missing" ]; then
+    SUDO=""
+    [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+    echo "installing:$missing" >&2
+    $SUDO apt-get update -q
+    DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends $missing
+fi
 
-SUDO=""
-[ "$(id -u)" -eq 0 ] || SUDO="sudo"
-echo "installing:$missing" >&2
-$SUDO apt-get update -q
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends $missing
+# The npm packages of the OpenAPI checks (tests/scripts/openapi.sh), exactly
+# as tests/openapi/package-lock.json pins them, when node_modules is missing
+# or older than the lockfile. (The browser test installs its own.)
+if [ "${1:-}" != "--build" ] && command -v npm >/dev/null 2>&1; then
+    dir=$(cd "$(dirname "$0")/.." && pwd)/tests/openapi
+    stamp=$dir/node_modules/.package-lock.json
+    if [ ! -f "$stamp" ] || [ "$dir/package-lock.json" -nt "$stamp" ]; then
+        echo "installing: tests/openapi/node_modules (npm ci)" >&2
+        (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+    fi
+fi

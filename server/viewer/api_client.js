@@ -8,14 +8,28 @@ export async function getJson(path) {
   return r.json();
 }
 
+/** A schema of the document with its $ref followed, and null dropped from
+ * its type and enum (in a request, null only means "not given"). */
+function plainSchema(openapi, schema) {
+  let s = schema ?? {};
+  for (let n = 0; typeof s.$ref === 'string' && n < 8; n++)
+    s = s.$ref.replace(/^#\//, '').split('/').reduce((o, k) => o?.[k], openapi) ?? {};
+  if (Array.isArray(s.type)) s = { ...s, type: s.type.find((t) => t !== 'null') };
+  if (Array.isArray(s.enum)) s = { ...s, enum: s.enum.filter((v) => v !== null) };
+  return s;
+}
+
 /** The multipart properties of POST /v1/parameterize, each with the JSON
  * request schema of the same name beside it (types, bounds), in the
- * server's order: [{name, form, json}]. */
+ * server's order: [{name, form, json}]. A property that refers to another
+ * (a second name of a parameter) is left out. */
 export function formParameters(openapi) {
   const post = openapi?.paths?.['/v1/parameterize']?.post;
-  const form = post?.requestBody?.content?.['multipart/form-data']?.schema?.properties ?? {};
-  const json = openapi?.components?.schemas?.Request?.properties ?? {};
-  return Object.keys(form).map((name) => ({ name, form: form[name], json: json[name] ?? {} }));
+  const form = plainSchema(openapi, post?.requestBody?.content?.['multipart/form-data']?.schema).properties ?? {};
+  const json = plainSchema(openapi, { $ref: '#/components/schemas/Request' }).properties ?? {};
+  return Object.keys(form)
+    .filter((name) => !String(form[name]?.$ref ?? '').includes('/properties/'))
+    .map((name) => ({ name, form: plainSchema(openapi, form[name]), json: plainSchema(openapi, json[name]) }));
 }
 
 /** A problem+json document, or one made from a response that is not. */

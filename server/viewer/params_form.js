@@ -48,8 +48,8 @@ function genericControl(p, label) {
     if (def !== undefined) input.placeholder = String(def);
   } else {
     input = el('input', { type: 'text', id, spellcheck: false, autocomplete: 'off' });
-    const pattern = p.form.pattern;
-    if (pattern) input.placeholder = pattern.replace(/^\^|\$$/g, '').slice(0, 40);
+    const pattern = p.form.pattern?.replace(/^\^|\$$/g, '');
+    if (pattern && pattern.length <= 40) input.placeholder = pattern; // a long one helps nobody
   }
   read = () => (input.value.trim() === '' ? undefined : input.value.trim());
   input.setAttribute('aria-describedby', hint.id);
