@@ -40,8 +40,7 @@ enum ap_status ap_beta_check(double beta, struct ap_error *err)
     return AP_OK;
 }
 
-enum ap_status ap_directions_check(const struct ap_mesh *m, const double *h,
-                                   struct ap_error *err)
+enum ap_status ap_directions_check(const struct ap_mesh *m, const double *h, struct ap_error *err)
 {
     for (int f = 0; h && f < m->nf; f++) {
         const double *v = h + 3 * (size_t)f;

@@ -11,7 +11,6 @@
 enum ap_status ap_beta_check(double beta, struct ap_error *err);
 /* Every vector of h (3 * m->nf doubles, or NULL) finite: AP_OK, else
  * AP_EDIRECTIONS naming the face. */
-enum ap_status ap_directions_check(const struct ap_mesh *m, const double *h,
-                                   struct ap_error *err);
+enum ap_status ap_directions_check(const struct ap_mesh *m, const double *h, struct ap_error *err);
 
 #endif
