@@ -172,10 +172,45 @@ static bool in_bounds(const struct api_param *p, double x)
            (p->hi_open ? x < p->hi : x <= p->hi);
 }
 
+static const char *digits(const char *s)
+{
+    while (*s >= '0' && *s <= '9')
+        s++;
+    return s;
+}
+
+/* The end of the decimal number at s, or NULL if none starts there: the
+ * grammar of JSON's numbers with an optional '+' and either side of the
+ * point optional, [+-](D+[.D*]|.D+)[(e|E)[+-]D+]. Of what strtod takes, this
+ * leaves out blanks, hex, inf and nan, so the text forms accept what the
+ * OpenAPI document's "type: number" says. */
+static const char *decimal_end(const char *s)
+{
+    s += *s == '+' || *s == '-';
+    const char *int_end = digits(s), *end = int_end;
+    if (*end == '.')
+        end = digits(end + 1);
+    if (end - s < 1 + (*int_end == '.')) /* no digit at all */
+        return NULL;
+    if (*end == 'e' || *end == 'E') {
+        const char *exp = end + 1 + (end[1] == '+' || end[1] == '-');
+        end = digits(exp);
+        if (end == exp)
+            return NULL;
+    }
+    return end;
+}
+
+static bool decimal_syntax(const char *s)
+{
+    const char *end = decimal_end(s);
+    return end && *end == '\0';
+}
+
 static bool parse_number(const struct api_param *p, const char *s, double *out)
 {
     char *end;
-    if (!*s)
+    if (!decimal_syntax(s))
         return false;
     double x = strtod(s, &end);
     if (*end != '\0' || !in_bounds(p, x))
@@ -193,13 +228,15 @@ static bool parse_int(const struct api_param *p, const char *s, double *out)
     return true;
 }
 
-/* "x,y,z": three finite numbers, not all zero. */
+/* "x,y,z": three finite decimal numbers, not all zero. */
 static bool parse_vec3(const char *s, double v[3])
 {
     for (int k = 0; k < 3; k++) {
-        char *end;
-        v[k] = strtod(s, &end);
-        if (end == s || !isfinite(v[k]) || *end != (k < 2 ? ',' : '\0'))
+        const char *end = decimal_end(s);
+        if (!end || *end != (k < 2 ? ',' : '\0'))
+            return false;
+        v[k] = strtod(s, NULL); /* reads the same decimal, up to end */
+        if (!isfinite(v[k]))
             return false;
         s = end + (k < 2);
     }
@@ -219,9 +256,9 @@ static bool parse_beta(const struct api_param *p, const char *s, struct api_valu
     double *list = malloc(API_SWEEP_MAX * sizeof *list);
     int n = 0;
     for (const char *q = s; list && *q; n++) {
-        char *end;
-        double b = strtod(q, &end);
-        if (n == API_SWEEP_MAX || end == q || (*end && *end != ',') || !in_bounds(p, b) ||
+        const char *end = decimal_end(q);
+        double b = end ? strtod(q, NULL) : NAN; /* reads the same decimal, up to end */
+        if (n == API_SWEEP_MAX || !end || (*end && *end != ',') || !in_bounds(p, b) ||
             (*end == ',' && !end[1]))
             break;
         list[n] = b;

@@ -171,9 +171,12 @@ static void test_openapi_lists_exactly_the_routes(void)
     const cJSON *ver = cJSON_GetObjectItemCaseSensitive(doc, "openapi");
     CHECK(cJSON_IsString(ver) && !strncmp(ver->valuestring, "3.1", 3), "not OpenAPI 3.1");
     const cJSON *paths = cJSON_GetObjectItemCaseSensitive(doc, "paths");
-    int ndoc = 0;
+    int ndoc = 0, nget = 0;
     char method[16], where[256];
-    /* Every documented operation is in the server's table... */
+    for (int i = 0; i < nroutes; i++)
+        nget += !strcmp(route_table[i].method, "GET");
+    /* Every documented operation is in the server's table (HEAD on its GET
+     * routes)... */
     const cJSON *p;
     cJSON_ArrayForEach(p, paths)
     {
@@ -185,20 +188,26 @@ static void test_openapi_lists_exactly_the_routes(void)
             for (int i = 0; i < nroutes; i++) {
                 documented_path(i, where, sizeof where);
                 found =
-                    found || (!strcmp(where, p->string) && !strcmp(route_table[i].method, method));
+                    found || (!strcmp(where, p->string) &&
+                              (!strcmp(route_table[i].method, method) ||
+                               (!strcmp(route_table[i].method, "GET") && !strcmp(method, "HEAD"))));
             }
             CHECK(found, "documented %s %s is not a route of the server", method, p->string);
             ndoc++;
         }
     }
     /* ...and every route of the table is documented and really answers. */
-    CHECK(ndoc == nroutes, "%d documented operations, %d routes", ndoc, nroutes);
+    CHECK(ndoc == nroutes + nget, "%d documented operations, %d routes (%d GET, with HEAD)", ndoc,
+          nroutes, nget);
     for (int i = 0; i < nroutes; i++) {
         documented_path(i, where, sizeof where);
         upper_method(route_table[i].method, method, sizeof method, true);
         const cJSON *item = cJSON_GetObjectItemCaseSensitive(paths, where);
         CHECK(item && cJSON_GetObjectItemCaseSensitive(item, method), "%s %s undocumented",
               route_table[i].method, where);
+        CHECK(strcmp(route_table[i].method, "GET") != 0 ||
+                  (item && cJSON_GetObjectItemCaseSensitive(item, "head")),
+              "HEAD %s undocumented", where);
         bool post = !strcmp(route_table[i].method, "POST");
         struct http_resp a;
         struct http_req q = {.method = route_table[i].method,

@@ -4,6 +4,7 @@
 #include "tests/support/http_client.h"
 
 #include <arpa/inet.h>
+#include <ctype.h>
 #include <cjson/cJSON.h>
 #include <curl/curl.h>
 #include <errno.h>
@@ -11,6 +12,7 @@
 #include <netinet/in.h>
 #include <poll.h>
 #include <signal.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -266,6 +268,57 @@ void http_resp_free(struct http_resp *r)
     memset(r, 0, sizeof *r);
 }
 
+/* With $AP_HTTP_RECORD naming a directory, every answer http_do() gets is
+ * written there as one JSON file: method, path, status, every header (names
+ * lower-cased) and the body (up to RECORD_MAX bytes of text), so that
+ * tests/scripts/openapi.sh checks what every HTTP test received against the
+ * OpenAPI document. Best effort: a file that cannot be written is skipped. */
+#define RECORD_MAX ((size_t)4 << 20)
+
+static void record_headers(CURL *c, cJSON *h)
+{
+    struct curl_header *prev = NULL, *e;
+    while ((e = curl_easy_nextheader(c, CURLH_HEADER, -1, prev)) != NULL) {
+        char name[128];
+        size_t k = 0;
+        for (; e->name[k] && k + 1 < sizeof name; k++)
+            name[k] = (char)tolower((unsigned char)e->name[k]);
+        name[k] = '\0';
+        if (!cJSON_GetObjectItemCaseSensitive(h, name))
+            cJSON_AddStringToObject(h, name, e->value);
+        prev = e;
+    }
+}
+
+static void record_answer(CURL *c, const struct http_req *q, const struct http_resp *r)
+{
+    static atomic_int seq;
+    const char *dir = getenv("AP_HTTP_RECORD");
+    if (!dir || !*dir || r->status < 200) /* none, or only an interim 100 Continue */
+        return;
+    cJSON *j = cJSON_CreateObject();
+    const char *method = q->method ? q->method : q->body || q->nparts > 0 ? "POST" : "GET";
+    cJSON_AddStringToObject(j, "method", method);
+    cJSON_AddStringToObject(j, "path", q->path);
+    cJSON_AddNumberToObject(j, "status", (double)r->status);
+    record_headers(c, cJSON_AddObjectToObject(j, "headers"));
+    bool text = r->len <= RECORD_MAX && memchr(r->body, '\0', r->len) == NULL;
+    if (text)
+        cJSON_AddStringToObject(j, "body", r->body);
+    else
+        cJSON_AddBoolToObject(j, "body_omitted", true);
+    char path[4096];
+    snprintf(path, sizeof path, "%s/%ld-%d.json", dir, (long)getpid(), atomic_fetch_add(&seq, 1));
+    char *out = cJSON_PrintUnformatted(j);
+    FILE *f = out ? fopen(path, "w") : NULL;
+    if (f) {
+        fputs(out, f);
+        fclose(f);
+    }
+    free(out);
+    cJSON_Delete(j);
+}
+
 bool http_do(const struct http_daemon *d, const struct http_req *q, struct http_resp *r)
 {
     pthread_once(&curl_once, curl_init_once);
@@ -338,6 +391,7 @@ bool http_do(const struct http_daemon *d, const struct http_req *q, struct http_
     r->uploaded = (long long)up;
     r->body = sink.data ? sink.data : strdup("");
     r->len = sink.len;
+    record_answer(c, q, r);
     curl_slist_free_all(h);
     curl_mime_free(mime);
     curl_easy_cleanup(c);
