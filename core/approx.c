@@ -60,18 +60,6 @@ struct ap_approx_ref {
     int samples, coarse_samples;
 };
 
-static double tri_area(const double *a, const double *b, const double *c)
-{
-    double u[3], v[3];
-    for (int k = 0; k < 3; k++) {
-        u[k] = b[k] - a[k];
-        v[k] = c[k] - a[k];
-    }
-    double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2],
-           z = u[0] * v[1] - u[1] * v[0];
-    return 0.5 * sqrt(x * x + y * y + z * z);
-}
-
 static void corner_point(const double *p0, const double *p1, const double *p2, double x, double y,
                          double *p)
 {
@@ -113,8 +101,8 @@ static void ref_areas(struct ap_approx_ref *r)
     double sum = 0.0;
     for (int s = 0; s < b->ntri; s++) {
         const int *t = b->tri + 3 * (size_t)s;
-        sum += tri_area(b->xyz + 3 * (size_t)t[0], b->xyz + 3 * (size_t)t[1],
-                        b->xyz + 3 * (size_t)t[2]);
+        sum += ap_triangle_area(b->xyz + 3 * (size_t)t[0], b->xyz + 3 * (size_t)t[1],
+                                b->xyz + 3 * (size_t)t[2]);
         r->cum[s] = sum;
         r->slot_of_face[b->id[s]] = s;
     }
@@ -289,6 +277,7 @@ static enum ap_status importance_build(const struct pass *ps, int n, struct ap_i
     for (int k = 0; k < imp->ngroups; k++) { /* per group: its area, then its e² */
         int s0 = k * per, s1 = s0 + per < ns ? s0 + per : ns, m = (s0 + s1 - 1) / 2;
         double e2 = (proxy(ps, m, 0.5, 0.0) + proxy(ps, m, 0.5, 0.5) + proxy(ps, m, 0.0, 0.5)) / 3;
+        e2 = isfinite(e2) ? e2 : 0.0; /* a UV that is not finite: the floor alone */
         double a = cum[s1 - 1] - (s0 > 0 ? cum[s0 - 1] : 0.0);
         imp->cum[k] = e2;
         sum += a * e2;

@@ -20,6 +20,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/vec3.h"
+
 #define BARY_TOL 1e-12 /* as core/remesh.c: a sample on a face's edge counts as on it */
 
 struct emit {
@@ -33,16 +35,13 @@ struct emit {
     int s;
 };
 
-static double tri_area(const double *a, const double *b, const double *c)
+double ap_triangle_area(const double *a, const double *b, const double *c)
 {
-    double u[3], v[3];
-    for (int k = 0; k < 3; k++) {
-        u[k] = b[k] - a[k];
-        v[k] = c[k] - a[k];
-    }
-    double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2],
-           z = u[0] * v[1] - u[1] * v[0];
-    return 0.5 * sqrt(x * x + y * y + z * z);
+    double u[3], v[3], n[3];
+    sub3(b, a, u);
+    sub3(c, a, v);
+    cross3(u, v, n);
+    return 0.5 * sqrt(dot3(n, n));
 }
 
 /* Cell (i, j) as two triangles split along (j,i)-(j+1,i+1). */
@@ -57,7 +56,8 @@ static void emit_cell(struct emit *e, int i, int j)
         e->code[e->s] = code;
         e->slot_of_tri[ap_grid_tri(e->g, i, j, h)] = e->s;
         const double *p = e->g->points;
-        e->area[e->s] = tri_area(p + 3 * (size_t)t[0], p + 3 * (size_t)t[1], p + 3 * (size_t)t[2]);
+        e->area[e->s] =
+            ap_triangle_area(p + 3 * (size_t)t[0], p + 3 * (size_t)t[1], p + 3 * (size_t)t[2]);
         int f = e->on_face ? e->on_face[t[0]] : -1;
         e->active[e->s] = f < 0 || e->on_face[t[1]] != f || e->on_face[t[2]] != f;
     }

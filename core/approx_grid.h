@@ -40,6 +40,9 @@ enum ap_status ap_grid_surface_build(const struct ap_grid *g, const struct ap_me
 
 void ap_grid_surface_free(struct ap_grid_surface *gs); /* NULL-safe, idempotent */
 
+/* The area of triangle (a, b, c). */
+double ap_triangle_area(const double *a, const double *b, const double *c);
+
 /* The triangle of G over UV point (u, v) (clamped to the unit square), and
  * if q is non-NULL the point of G there. */
 int ap_grid_point_at(const struct ap_grid *g, double u, double v, double q[3]);

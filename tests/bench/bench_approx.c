@@ -19,33 +19,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "core/ap.h"
 #include "core/approx.h"
 #include "platform/blas_threads.h"
 #include "platform/process_tuning.h"
+#include "tests/support/bench_clock.h"
 #include "tests/support/mesh_gen.h"
 #include "tests/support/mesh_load.h"
-
-static double cpu_ms(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
-static double median(double *v, int n)
-{
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 enum { MAX_RUNS = 31 };
 
@@ -61,18 +42,18 @@ static int cost_once(const struct ap_mesh *m, const double *dirs, int grid, doub
     o.directions = dirs;
     o.beta = 10.0;
     o.grid_rows = o.grid_cols = grid;
-    double t0 = cpu_ms();
+    double t0 = bench_cpu_ms();
     if (ap_parameterize(m, &o, &res, &err) != AP_OK) {
         fprintf(stderr, "bench_approx: %s\n", err.detail);
         return -1;
     }
-    double t1 = cpu_ms();
+    double t1 = bench_cpu_ms();
     enum ap_status st = ap_approx_ref_build(m, AP_APPROX_SAMPLES, AP_APPROX_COARSE_SAMPLES,
                                             AP_APPROX_SEED, &ref, &err);
-    double t2 = cpu_ms();
+    double t2 = bench_cpu_ms();
     if (st == AP_OK)
         st = ap_approx_measure(ref, &res.grid, res.uv, AP_APPROX_FULL, a, NULL, &err);
-    double t3 = cpu_ms();
+    double t3 = bench_cpu_ms();
     ap_approx_ref_free(ref);
     ap_result_free(&res);
     if (st != AP_OK) {
@@ -106,7 +87,8 @@ static int run_cost(const char *path, int grid, int runs)
             t[k][r] = tr[k];
     }
     if (rc == 0) {
-        double solve = median(t[0], runs), ref = median(t[1], runs), meas = median(t[2], runs);
+        double solve = bench_median(t[0], runs), ref = bench_median(t[1], runs),
+               meas = bench_median(t[2], runs);
         printf("| %d | %d | %dx%d | %.2f | %.2f | %.2f | %.4f | %.4g | %.4g |\n", m.nv, m.nf, grid,
                grid, solve, ref, meas, (ref + meas) / solve, a.rms, a.rms_back);
     }
