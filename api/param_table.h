@@ -44,6 +44,10 @@ API_PARAM(CORNERS, .name = "corners", .type = API_T_IDS4, .where = API_IN_ALL, .
                   "(1,1), (0,1)")
 API_PARAM(GRID, .name = "grid", .type = API_T_GRID, .where = API_IN_ALL, .lo = AP_GRID_MIN,
           .hi = INT_MAX, .metavar = "RxC", .help = "remeshed grid of R rows and C columns")
+API_PARAM(APPROXIMATION, .name = "approximation", .type = API_T_BOOL, .where = API_IN_ALL,
+          .def = "true",
+          .help = "measure how well the grid approximates the surface (the approximation "
+                  "section; about 10^4 exact distance queries)")
 API_PARAM(PER_VERTEX, .name = "per_vertex", .type = API_T_BOOL, .where = API_IN_ALL, .def = "false",
           .help = "add per-vertex beta_max and beta_eff arrays to the document")
 API_PARAM(MESH, .name = "mesh", .type = API_T_MESH, .where = API_IN_FORM | API_IN_JSON,

@@ -183,9 +183,10 @@ static bool check_request(struct api_request *r, struct api_error *err)
 {
     const struct api_value *b = api_request_value(r, API_P_BETA);
     bool grid = api_request_value(r, API_P_GRID)->set;
-    if ((b->flag || b->list) && !grid)
+    if ((b->flag || b->list) && (!grid || !api_request_value(r, API_P_APPROXIMATION)->flag))
         return api_fail(err, API_CODE_BAD_PARAMETER,
-                        "beta: a list or auto chooses by the grid's approximation: give grid=RxC");
+                        "beta: a list or auto chooses by the grid's approximation: give grid=RxC "
+                        "(and not approximation=false)");
     if (b->flag && !ap_scheme_is_anisotropic(r->opts.scheme))
         return api_fail(err, API_CODE_BAD_PARAMETER,
                         "beta=auto needs a scheme with beta (clamped, anisotropic, conservative)");
@@ -208,14 +209,15 @@ bool api_sweep_solve(struct api_request *r, struct api_solution *s, struct api_e
     double t0 = now_ms();
     if (!check_request(r, err))
         return false;
+    bool measure = r->opts.grid_rows > 0 && api_request_value(r, API_P_APPROXIMATION)->flag;
     enum ap_status st = ap_plan_create(&s->mesh, &r->opts, &c.plan, &c.core);
-    if (st == AP_OK && r->opts.grid_rows > 0) {
+    if (st == AP_OK && measure) {
         double t1 = now_ms();
         st = ap_approx_ref_build(&s->mesh, AP_APPROX_SAMPLES, AP_APPROX_COARSE_SAMPLES,
                                  AP_APPROX_SEED, &c.ref, &c.core);
         s->approx_ms += now_ms() - t1;
     }
-    if (st == AP_OK && !c.ref) /* no grid: one β, nothing to measure */
+    if (st == AP_OK && !c.ref) /* no grid, or not measured: one β */
         st = ap_plan_run(c.plan, r->opts.beta, &s->res, &c.core);
     else if (st == AP_OK)
         st = api_request_value(r, API_P_BETA)->flag ? run_auto(&c) : run_list(&c);
