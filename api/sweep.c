@@ -78,6 +78,7 @@ static enum ap_status run_at(struct sweep_ctx *c, double beta, bool coarse, doub
 {
     struct ap_result res;
     struct ap_approx a;
+    ap_plan_set_coarse(c->plan, coarse);
     enum ap_status st = ap_plan_run(c->plan, beta, &res, &c->core);
     if (st != AP_OK)
         return st;

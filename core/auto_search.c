@@ -27,8 +27,8 @@ void ap_auto_config_init(struct ap_auto_config *c)
     memset(c, 0, sizeof *c);
     c->beta_lo = 1.0;
     c->beta_hi = 1000.0;
-    c->scan = 5;
-    c->golden = 3;
+    c->scan = 4;
+    c->golden = 2;
     c->quantile = 0.8;
     c->ramp = 0.05;
     c->nalt = 2;

@@ -69,6 +69,11 @@ static void clear_error(struct ap_error *err)
     }
 }
 
+void ap_plan_set_coarse(struct ap_plan *p, bool coarse)
+{
+    ap_solver_set_tolerance(p->solver, coarse ? AP_PLAN_COARSE_RTOL : 0.0);
+}
+
 void ap_plan_free(struct ap_plan *p)
 {
     if (!p)

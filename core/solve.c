@@ -76,6 +76,7 @@ struct ap_solver {
     bool have_x;              /* x is the last successful run's solution */
     struct ap_amg *amg;       /* the last run's hierarchy (level 0 is A itself) */
     int amg_fresh_iterations; /* what it took when it was built */
+    double rtol;              /* > 0: the iterative stopping rule instead of the default */
     void *umf_symbolic;
     klu_symbolic *klu_sym;
     klu_common klu;
@@ -219,6 +220,13 @@ enum ap_status ap_solver_create(const struct ap_topology *t, enum ap_solver_choi
     }
     *out = s;
     return AP_OK;
+}
+
+void ap_solver_set_tolerance(struct ap_solver *s, double rtol)
+{
+    if (rtol != s->rtol) /* iteration counts at another tolerance do not compare */
+        s->amg_fresh_iterations = -1;
+    s->rtol = rtol;
 }
 
 void ap_solver_free(struct ap_solver *s)
@@ -387,7 +395,7 @@ static void amg_coordinate(void *arg, int i)
     if (!task->warm)
         memset(x, 0, n * sizeof *x);
     void *ctx[2] = {(void *)task->h, w};
-    double rtol = fmin(AMG_RTOL_MAX, AMG_RTOL_SCALE / sqrt((double)n));
+    double rtol = s->rtol > 0 ? s->rtol : fmin(AMG_RTOL_MAX, AMG_RTOL_SCALE / sqrt((double)n));
     task->st[i] =
         ap_bicgstab(&s->A, s->b + i * n, x, precondition, ctx, rtol, AMG_MAXIT, &task->kr[i]);
     ap_amg_work_free(w);
@@ -423,6 +431,8 @@ static enum ap_status solve_amg(struct ap_solver *s, bool warm, const struct ap_
     if (warm && s->amg) {
         ap_amg_refresh_finest(s->amg);
         st = run_coordinates(s, s->amg, true, ex, iterations, converged, err);
+        if (st == AP_OK && s->amg_fresh_iterations < 0)
+            s->amg_fresh_iterations = *iterations; /* the baseline at a new tolerance */
         if (st != AP_OK || *converged) {
             if (st == AP_OK && *iterations > REUSE_SLOWDOWN * s->amg_fresh_iterations + 1) {
                 ap_amg_free(s->amg);

@@ -38,6 +38,11 @@ enum ap_status ap_solver_run(struct ap_solver *s, const double *alpha, double *u
                              const struct ap_exec *ex, struct ap_solve_report *rep,
                              struct ap_error *err);
 
+/* The relative residual the iterative path stops at (0: the default, which
+ * keeps the UVs within about 1e-9 of a direct solve). The direct solvers
+ * are exact whatever it says. */
+void ap_solver_set_tolerance(struct ap_solver *s, double rtol);
+
 void ap_solver_free(struct ap_solver *s); /* NULL-safe */
 
 /* One solve with the automatic choice: create, run, free. Failures are

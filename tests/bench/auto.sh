@@ -6,14 +6,14 @@
 # tree. Environment: BUILD (build), AP_MESHES, BENCH_GRIDS ("32 64").
 BUILD=${BUILD:-build}
 root=$(cd "$(dirname "$0")/../.." && pwd)
-export AP_MESHES=${AP_MESHES:-$root/../shared/meshes}
-AUTO=$BUILD/bench/bench_auto
+export AP_MESHES=${AP_MESHES:-$root/tests/data/meshes}
+AUTO=$BUILD/bench/bench_auto_product
 GEN=$BUILD/bench/gen_mesh
 for tool in "$AUTO" "$GEN"; do
     [ -x "$tool" ] || { echo "auto.sh: $tool is missing (run 'make bench')" >&2; exit 1; }
 done
 tmp=$(mktemp -d /tmp/anisoparam-auto.XXXXXX) || exit 1
 trap 'rm -rf "$tmp"' EXIT
-echo "== auto: isotropic vs auto forward RMS (relative to the bbox diagonal)"
-"$AUTO" || exit 1
+echo "== auto through the product (api_solve, beta=0 vs beta=auto; CPU time, one thread)"
+"$BUILD/bench/bench_auto_product" || exit 1
 "$root/tests/bench/approx.sh"

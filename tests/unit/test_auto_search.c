@@ -110,7 +110,7 @@ static void test_errors_stop_the_search(void)
 {
     struct ap_auto_config c;
     ap_auto_config_init(&c);
-    for (int at = 1; at <= 12; at += 5) {
+    for (int at = 1; at <= 2 + c.scan + c.golden + c.nalt; at += 4) { /* every stage */
         struct synthetic s = {20.0, 0.8, 5.0, 0, 0, at, false};
         struct ap_auto_ops ops = {&s, synthetic_eval};
         struct ap_auto_point best = {-1, -1, -1};
