@@ -18,15 +18,16 @@
 
 #define NOT_A_MESH API_CODE_MALFORMED_JSON_MESH
 
-/* True when j is a number holding an integer that fits an int. */
+/* True when j is a number holding an integer; one beyond an int is clamped
+ * (out of range either way, and the core names it index_out_of_range). */
 static bool json_int(const cJSON *j, int *out)
 {
     if (!cJSON_IsNumber(j))
         return false;
     double x = j->valuedouble;
-    if (!(x == floor(x)) || x < INT_MIN || x > INT_MAX)
+    if (!isfinite(x) || x != floor(x))
         return false;
-    *out = (int)x;
+    *out = x > INT_MAX ? INT_MAX : x < INT_MIN ? INT_MIN : (int)x;
     return true;
 }
 

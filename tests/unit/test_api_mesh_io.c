@@ -133,6 +133,48 @@ static void test_range_is_core_check(void)
     free(text);
 }
 
+/* Ids at or past 2^31 (and below -2^31) are syntax, not "not an integer":
+ * every reader passes them on and the core answers index_out_of_range. */
+static void test_huge_ids_reach_the_core(void)
+{
+    const char *texts[] = {
+        "{\"vertices\": [[0,0,0],[1,0,0],[0,1,0]], \"faces\": [[0,1,2147483648]]}",
+        "{\"vertices\": [[0,0,0],[1,0,0],[0,1,0]], \"faces\": [[0,-3e9,2]]}",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2147483649\n",
+        "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2147483648\n",
+    };
+    for (int i = 0; i < 4; i++) {
+        struct api_mesh m;
+        struct api_error e;
+        bool ok = read_str(texts[i], &m, &e);
+        CHECK(ok, "case %d read: %s", i, ok ? "" : e.detail);
+        if (!ok)
+            continue;
+        struct ap_options o;
+        struct ap_result res;
+        struct ap_error ce;
+        ap_options_init(&o);
+        struct ap_mesh view = api_mesh_view(&m);
+        enum ap_status st = ap_parameterize(&view, &o, &res, &ce);
+        CHECK(st == AP_EINDEX && ce.element == 0, "case %d: status %d", i, st);
+        if (st == AP_OK)
+            ap_result_free(&res);
+        api_mesh_free(&m);
+    }
+}
+
+static void test_cr_only_lines(void)
+{
+    struct api_mesh m;
+    struct api_error e;
+    bool ok = read_str("v 0 0 0\rv 1 0 0\rv 0 1 0\rf 1 2 3\r", &m, &e);
+    CHECK(ok && m.nv == 3 && m.nf == 1, "CR-only OBJ: %s", ok ? "" : e.detail);
+    if (ok)
+        api_mesh_free(&m);
+    CHECK(!read_str("v 0 0 0\rv 1 0 0\rv 0 1 0\rf 1 2\r", &m, &e) && strstr(e.detail, "line 4"),
+          "CR-only lines counted");
+}
+
 static void test_ignored_records(void)
 {
     struct api_mesh m;
@@ -305,6 +347,9 @@ int main(int argc, char **argv)
          test_fan_and_negative_ids},
         {"syntax errors: code, HTTP 400 and the line or field named", test_obj_errors},
         {"OBJ range is left to the core", test_range_is_core_check},
+        {"ids past 2^31 in JSON, OBJ and OFF are the core's index_out_of_range",
+         test_huge_ids_reach_the_core},
+        {"OBJ: CR-only line ends", test_cr_only_lines},
         {"OBJ: CRLF, comments, w and other records ignored", test_ignored_records},
         {"numbers parse exactly as strtod", test_numbers_parse_as_strtod},
         {"directions: text and JSON, count must match, bad forms refused", test_directions},
