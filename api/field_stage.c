@@ -65,8 +65,8 @@ static bool smooth(struct api_request *r, const struct ap_mesh *m, struct api_fi
     if (isnan(f->weight) && f->generator)
         f->weight = GENERATED_SMOOTH_WEIGHT;
     f->hard = isnan(f->weight);
-    if (ap_field_smooth(m, f->h, f->generator ? NULL : r->given, f->weight, out, &f->rep, &core) !=
-        AP_OK) {
+    const unsigned char *given = f->generator ? NULL : r->given;
+    if (ap_field_smooth(m, f->h, given, f->weight, r->opts.exec, out, &f->rep, &core) != AP_OK) {
         free(out);
         return api_fail_core(err, &core);
     }

@@ -100,6 +100,7 @@ void ap_field_report_free(struct ap_field_report *rep); /* NULL-safe, idempotent
  * h_out     3*nf doubles, written on success (may not alias h_in). Each face's
  *           vector lies in its plane; its sign follows the input where one was
  *           given and its neighbours elsewhere (any sign is valid).
+ * ex        runs the direction and the length solves at once; NULL: serial.
  * rep       filled on success (owns the singularity arrays); may be NULL.
  *
  * Null given faces carry no direction but constrain the length to 0.
@@ -107,8 +108,9 @@ void ap_field_report_free(struct ap_field_report *rep); /* NULL-safe, idempotent
  * given face is AP_EFIELD_EMPTY; every given vector null is AP_EFIELD_ZERO; the
  * solver failing is AP_ESOLVE; AP_ENOMEM. */
 enum ap_status ap_field_smooth(const struct ap_mesh *m, const double *h_in,
-                               const unsigned char *given, double soft_weight, double *h_out,
-                               struct ap_field_report *rep, struct ap_error *err);
+                               const unsigned char *given, double soft_weight,
+                               const struct ap_exec *ex, double *h_out, struct ap_field_report *rep,
+                               struct ap_error *err);
 
 /* ------------------------------------------------------------ generators */
 

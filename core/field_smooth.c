@@ -22,6 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/exec.h"
 #include "core/face_graph.h"
 #include "core/field.h"
 #include "core/field_index.h"
@@ -83,8 +84,8 @@ static enum ap_status read_field(const struct ap_face_graph *g, const double *h,
 }
 
 struct smooth_work {
-    double complex *z, *x, *d, *dir;
-    double *len, *mu;
+    double complex *z, *x, *d, *s, *dir;
+    double *len, *mu, *mu_len;
     unsigned char *has, *fixed;
 };
 
@@ -93,9 +94,11 @@ static void work_free(struct smooth_work *w)
     free(w->z);
     free(w->x);
     free(w->d);
+    free(w->s);
     free(w->dir);
     free(w->len);
     free(w->mu);
+    free(w->mu_len);
     free(w->has);
     free(w->fixed);
 }
@@ -105,59 +108,85 @@ static bool work_alloc(struct smooth_work *w, size_t nf)
     w->z = malloc(sizeof(double complex) * nf);
     w->x = malloc(sizeof(double complex) * nf);
     w->d = malloc(sizeof(double complex) * nf);
+    w->s = malloc(sizeof(double complex) * nf);
     w->dir = malloc(sizeof(double complex) * nf);
     w->len = malloc(sizeof(double) * nf);
     w->mu = malloc(sizeof(double) * nf);
+    w->mu_len = malloc(sizeof(double) * nf);
     w->has = malloc(nf);
     w->fixed = malloc(nf);
-    return w->z && w->x && w->d && w->dir && w->len && w->mu && w->has && w->fixed;
+    return w->z && w->x && w->d && w->s && w->dir && w->len && w->mu && w->mu_len && w->has &&
+           w->fixed;
 }
 
-/* Solves the direction (into w->x, unit 2-powers) and then the length (into
- * w->len). */
-static enum ap_status solve_both(const struct ap_face_graph *g, const unsigned char *given,
-                                 bool hard, double lambda, struct smooth_work *w,
-                                 struct ap_error *err)
+/* The direction and the length problems are independent (the length's data
+ * are the given lengths, not the smoothed direction): two tasks. */
+struct smooth_tasks {
+    struct ap_section_problem p[2];
+    double complex *out[2];
+    enum ap_status st[2];
+    struct ap_error err[2];
+};
+
+static void smooth_task(void *arg, int i)
 {
-    struct ap_section_problem p = {.g = g,
-                                   .transport = true,
-                                   .fixed = hard ? w->has : NULL,
-                                   .mu = hard ? NULL : w->mu,
-                                   .d = w->z};
-    for (int f = 0; f < g->nf; f++)
-        w->mu[f] = w->has[f] ? lambda : 0.0;
-    enum ap_status st = ap_section_minimize(&p, w->x, err);
-    if (st != AP_OK)
-        return st;
-    for (int f = 0; f < g->nf; f++) {
-        bool c = given ? given[f] != 0 : true;
-        w->fixed[f] = c;
-        w->mu[f] = c ? lambda : 0.0;
-        w->d[f] = w->len[f];
-        double a = cabs(w->x[f]);
-        if (a > 0.0)
-            w->x[f] /= a;
-    }
+    struct smooth_tasks *t = arg;
+    t->st[i] = ap_section_minimize(&t->p[i], t->out[i], &t->err[i]);
+}
+
+/* True when the given lengths are one constant: its harmonic interpolant is
+ * that constant, no solve needed. */
+static bool constant_length(const struct ap_face_graph *g, const struct smooth_work *w)
+{
     double lo = INFINITY, hi = 0.0;
     for (int f = 0; f < g->nf; f++)
         if (w->fixed[f]) {
             lo = fmin(lo, w->len[f]);
             hi = fmax(hi, w->len[f]);
         }
-    if (hi - lo <= 1e-14 * hi) { /* the harmonic interpolant of a constant is that constant */
-        for (int f = 0; f < g->nf; f++)
-            w->len[f] = hi;
-        return AP_OK;
+    return hi - lo <= 1e-14 * hi;
+}
+
+/* Solves the direction (into w->x, unit 2-powers) and the length (into
+ * w->len), at the same time on ex when it has two workers. */
+static enum ap_status solve_both(const struct ap_face_graph *g, const unsigned char *given,
+                                 bool hard, double lambda, const struct ap_exec *ex,
+                                 struct smooth_work *w, struct ap_error *err)
+{
+    for (int f = 0; f < g->nf; f++) {
+        bool c = given ? given[f] != 0 : true;
+        w->fixed[f] = c;
+        w->mu[f] = w->has[f] ? lambda : 0.0;
+        w->mu_len[f] = c ? lambda : 0.0;
+        w->d[f] = w->len[f];
     }
-    p.transport = false;
-    p.fixed = hard ? w->fixed : NULL;
-    p.d = w->d;
-    double complex *s = w->z; /* z is no longer needed once x holds the result */
-    st = ap_section_minimize(&p, s, err);
-    if (st != AP_OK)
-        return st;
-    for (int f = 0; f < g->nf; f++)
-        w->len[f] = creal(s[f]) > 0.0 ? creal(s[f]) : 0.0;
+    struct smooth_tasks t = {.p = {{.g = g,
+                                    .transport = true,
+                                    .fixed = hard ? w->has : NULL,
+                                    .mu = hard ? NULL : w->mu,
+                                    .d = w->z},
+                                   {.g = g,
+                                    .transport = false,
+                                    .fixed = hard ? w->fixed : NULL,
+                                    .mu = hard ? NULL : w->mu_len,
+                                    .d = w->d}},
+                             .out = {w->x, w->s}};
+    bool constant = constant_length(g, w);
+    ap_exec_for(ex, constant ? 1 : 2, smooth_task, &t);
+    for (int i = 0; i < (constant ? 1 : 2); i++)
+        if (t.st[i] != AP_OK) {
+            *err = t.err[i];
+            return t.st[i];
+        }
+    double constant_value = 0.0;
+    for (int f = 0; f < g->nf && constant; f++)
+        constant_value = fmax(constant_value, w->fixed[f] ? w->len[f] : 0.0);
+    for (int f = 0; f < g->nf; f++) {
+        double a = cabs(w->x[f]);
+        if (a > 0.0)
+            w->x[f] /= a;
+        w->len[f] = constant ? constant_value : fmax(creal(w->s[f]), 0.0);
+    }
     return AP_OK;
 }
 
@@ -196,8 +225,9 @@ static void write_output(const struct ap_face_graph *g, const double *h_in,
 }
 
 enum ap_status ap_field_smooth(const struct ap_mesh *m, const double *h_in,
-                               const unsigned char *given, double soft_weight, double *h_out,
-                               struct ap_field_report *rep, struct ap_error *err)
+                               const unsigned char *given, double soft_weight,
+                               const struct ap_exec *ex, double *h_out, struct ap_field_report *rep,
+                               struct ap_error *err)
 {
     if (soft_weight == 0.0)
         return ap_error_set(err, AP_EINVAL, -1,
@@ -221,8 +251,8 @@ enum ap_status ap_field_smooth(const struct ap_mesh *m, const double *h_in,
             AP_OK)
         goto cleanup_graph;
     r.energy_before = ap_line_energy(&g, w.z, w.has);
-    if ((st = solve_both(&g, given, hard, hard ? 0.0 : soft_weight * g.mean_weight, &w, err)) !=
-        AP_OK)
+    double lambda = hard ? 0.0 : soft_weight * g.mean_weight;
+    if ((st = solve_both(&g, given, hard, lambda, ex, &w, err)) != AP_OK)
         goto cleanup_graph;
     r.energy_after = ap_line_energy(&g, w.x, NULL);
     if ((st = ap_line_directions(&g, w.x, h_in, w.has, w.dir, err)) != AP_OK)

@@ -9,7 +9,7 @@
 #include "hermitian_solve.h"
 
 /* Relative residual ||b - H x|| / ||b|| at which CG stops. */
-#define AP_AMG_TOLERANCE      1e-10
+#define AP_AMG_TOLERANCE      1e-8
 #define AP_AMG_MAX_ITERATIONS 200
 
 /* Solves H x = b (H as in hermitian_solve.h) to AP_AMG_TOLERANCE, starting

@@ -20,6 +20,7 @@
 #include <time.h>
 
 #include "platform/process_tuning.h"
+#include "api/exec_pthreads.h"
 #include "core/field.h"
 #include "tests/support/mesh_gen.h"
 
@@ -47,6 +48,7 @@ struct input {
     const double *noisy, *sparse;
     const unsigned char *given;
     double *out;
+    const struct ap_exec *exec; /* the CLI's: every CPU, for smoothing and solve alike */
 };
 
 enum task { SMOOTH_SOFT, SMOOTH_HARD, GEN_FIRST };
@@ -71,8 +73,9 @@ static double run(const struct input *in, int t)
     if (t == SMOOTH_SOFT || t == SMOOTH_HARD) {
         struct ap_field_report rep;
         st = t == SMOOTH_SOFT
-                 ? ap_field_smooth(&in->m, in->noisy, NULL, 0.01, in->out, &rep, &err)
-                 : ap_field_smooth(&in->m, in->sparse, in->given, NAN, in->out, &rep, &err);
+                 ? ap_field_smooth(&in->m, in->noisy, NULL, 0.01, in->exec, in->out, &rep, &err)
+                 : ap_field_smooth(&in->m, in->sparse, in->given, NAN, in->exec, in->out, &rep,
+                                   &err);
         if (st == AP_OK)
             ap_field_report_free(&rep);
     } else {
@@ -100,6 +103,7 @@ static double solve_ms(const struct input *in, const double *field)
     ap_options_init(&o);
     o.beta = 1.0;
     o.directions = field;
+    o.exec = in->exec;
     if (ap_parameterize(&in->m, &o, &res, &err) != AP_OK) {
         fprintf(stderr, "bench_field: ap_parameterize failed: %s\n", err.detail);
         return -1.0;
@@ -130,7 +134,9 @@ static int bench_size(long faces, int runs)
             for (int k = 0; k < 3; k++)
                 noisy[3 * f + k] = test_rng_range(&r, -1.0, 1.0);
     }
-    struct input in = {test_mesh_view(&tm), noisy, radial, given, out};
+    struct api_exec_pthreads ex;
+    api_exec_pthreads_init(&ex, 0);
+    struct input in = {test_mesh_view(&tm), noisy, radial, given, out, &ex.exec};
     double *t = malloc(sizeof(double) * (size_t)runs);
     for (int i = 0; i < runs; i++)
         t[i] = solve_ms(&in, radial);

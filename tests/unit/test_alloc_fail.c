@@ -324,7 +324,7 @@ static enum ap_status field_call(enum field_call c, const struct test_mesh *tm, 
     case FIELD_SMOOTH_SOFT:
     case FIELD_SMOOTH_HARD:
         st = ap_field_smooth(&m, h, c == FIELD_SMOOTH_HARD ? given : NULL,
-                             c == FIELD_SMOOTH_HARD ? NAN : 0.1, out, &rep, err);
+                             c == FIELD_SMOOTH_HARD ? NAN : 0.1, NULL, out, &rep, err);
         if (st == AP_OK)
             ap_field_report_free(&rep);
         return st;

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "api/exec_pthreads.h"
 #include "core/field.h"
 #include "tests/support/mesh_gen.h"
 #include "tests/support/mesh_load.h"
@@ -62,7 +63,8 @@ static void test_constant_field_on_flat_patch_is_unchanged(void)
     for (int w = 0; w < 4; w++) {
         struct ap_error err;
         struct ap_field_report rep;
-        CHECK(ap_field_smooth(&v, h, NULL, weights[w], out, &rep, &err) == AP_OK, "%s", err.detail);
+        CHECK(ap_field_smooth(&v, h, NULL, weights[w], NULL, out, &rep, &err) == AP_OK, "%s",
+              err.detail);
         double worst = 0.0, worst_len = 0.0;
         for (int f = 0; f < m.nf; f++) {
             worst = fmax(worst, test_line_angle(out + 3 * f, h + 3 * f));
@@ -91,7 +93,7 @@ static void test_soft_smoothing_removes_noise_on_30_percent(void)
     add_noise(h, m.nf, 0.30, 11, NULL);
     struct ap_error err;
     struct ap_field_report rep;
-    CHECK(ap_field_smooth(&v, h, NULL, 0.01, out, &rep, &err) == AP_OK, "%s", err.detail);
+    CHECK(ap_field_smooth(&v, h, NULL, 0.01, NULL, out, &rep, &err) == AP_OK, "%s", err.detail);
     int close = 0;
     for (int f = 0; f < m.nf; f++)
         close += test_line_angle(out + 3 * f, c) <= 5.0;
@@ -122,7 +124,7 @@ static void test_hard_constraints_are_met_exactly(void)
     add_noise(h, m.nf, 0.2, 2, NULL);
     unsigned char *given = sparse_flags(m.nf, 7);
     struct ap_error err;
-    CHECK(ap_field_smooth(&v, h, given, NAN, out, NULL, &err) == AP_OK, "%s", err.detail);
+    CHECK(ap_field_smooth(&v, h, given, NAN, NULL, out, NULL, &err) == AP_OK, "%s", err.detail);
     int differ = 0;
     for (int f = 0; f < m.nf; f++)
         differ += given[f] && memcmp(out + 3 * f, h + 3 * f, sizeof(double) * 3) != 0;
@@ -149,8 +151,8 @@ static void test_energy_after_is_at_most_before(void)
             struct ap_error err;
             struct ap_field_report rep;
             double before, after;
-            CHECK(ap_field_smooth(&v, h, NULL, weights[w], out, &rep, &err) == AP_OK, "%s: %s",
-                  s.names[i], err.detail);
+            CHECK(ap_field_smooth(&v, h, NULL, weights[w], NULL, out, &rep, &err) == AP_OK,
+                  "%s: %s", s.names[i], err.detail);
             CHECK(ap_field_energy(&v, h, &before, &err) == AP_OK, "%s", err.detail);
             CHECK(ap_field_energy(&v, out, &after, &err) == AP_OK, "%s", err.detail);
             CHECK(after <= before && rep.energy_after <= rep.energy_before &&
@@ -204,8 +206,8 @@ static void test_flipping_input_signs_changes_nothing(void)
         struct ap_error err;
         const unsigned char *gv = mode ? given : NULL;
         double w = mode ? NAN : 0.1;
-        CHECK(ap_field_smooth(&v, h, gv, w, a, NULL, &err) == AP_OK, "%s", err.detail);
-        CHECK(ap_field_smooth(&v, flip, gv, w, b, NULL, &err) == AP_OK, "%s", err.detail);
+        CHECK(ap_field_smooth(&v, h, gv, w, NULL, a, NULL, &err) == AP_OK, "%s", err.detail);
+        CHECK(ap_field_smooth(&v, flip, gv, w, NULL, b, NULL, &err) == AP_OK, "%s", err.detail);
         double d = worst_signless_difference(a, b, nf);
         CHECK(d < 1e-9, "%s: flipped inputs differ by %g", mode ? "hard" : "soft", d);
     }
@@ -247,8 +249,8 @@ static void test_rotating_mesh_and_field_rotates_the_result(void)
         struct ap_error err;
         const unsigned char *gv = mode ? given : NULL;
         double w = mode ? NAN : 0.05;
-        CHECK(ap_field_smooth(&v, h, gv, w, a, NULL, &err) == AP_OK, "%s", err.detail);
-        CHECK(ap_field_smooth(&vr, hr, gv, w, b, NULL, &err) == AP_OK, "%s", err.detail);
+        CHECK(ap_field_smooth(&v, h, gv, w, NULL, a, NULL, &err) == AP_OK, "%s", err.detail);
+        CHECK(ap_field_smooth(&vr, hr, gv, w, NULL, b, NULL, &err) == AP_OK, "%s", err.detail);
         for (int f = 0; f < nf; f++)
             rotate(R, a + 3 * f, a + 3 * f);
         double d = worst_signless_difference(a, b, nf);
@@ -284,7 +286,7 @@ static void test_length_is_harmonic_between_the_given_lengths(void)
     }
     struct ap_error err;
     struct ap_field_report rep;
-    CHECK(ap_field_smooth(&v, h, given, NAN, out, &rep, &err) == AP_OK, "%s", err.detail);
+    CHECK(ap_field_smooth(&v, h, given, NAN, NULL, out, &rep, &err) == AP_OK, "%s", err.detail);
     int outside = 0, wrong_null = 0;
     for (int f = 0; f < nf; f++) {
         double len = norm3(out + 3 * f);
@@ -318,35 +320,69 @@ static void test_bad_input_has_its_own_status(void)
     unsigned char *none = calloc((size_t)nf, 1);
     struct ap_error err;
     h[3 * 5 + 1] = NAN;
-    CHECK(ap_field_smooth(&v, h, NULL, NAN, out, NULL, &err) == AP_EDIRECTIONS && err.element == 5,
+    CHECK(ap_field_smooth(&v, h, NULL, NAN, NULL, out, NULL, &err) == AP_EDIRECTIONS &&
+              err.element == 5,
           "NaN: %s (element %ld)", ap_status_code(err.status), err.element);
     h[3 * 5 + 1] = INFINITY;
-    CHECK(ap_field_smooth(&v, h, NULL, 1.0, out, NULL, &err) == AP_EDIRECTIONS, "inf");
+    CHECK(ap_field_smooth(&v, h, NULL, 1.0, NULL, out, NULL, &err) == AP_EDIRECTIONS, "inf");
     none[5] = 0; /* an unconstrained face is never read */
     none[6] = 1;
-    CHECK(ap_field_smooth(&v, h, none, NAN, out, NULL, &err) == AP_OK, "%s", err.detail);
+    CHECK(ap_field_smooth(&v, h, none, NAN, NULL, out, NULL, &err) == AP_OK, "%s", err.detail);
     for (int i = 0; i < 3 * nf; i++)
         out[i] = 7.0;
     memset(none, 0, (size_t)nf);
-    CHECK(ap_field_smooth(&v, h, none, NAN, out, NULL, &err) == AP_EFIELD_EMPTY, "empty: %s",
+    CHECK(ap_field_smooth(&v, h, none, NAN, NULL, out, NULL, &err) == AP_EFIELD_EMPTY, "empty: %s",
           ap_status_code(err.status));
     double *zero = constant_field(nf, 0.0, 0.0, 0.0);
     zero[3 * 2 + 2] = 1.0; /* normal to a flat patch: null too */
-    CHECK(ap_field_smooth(&v, zero, NULL, 0.5, out, NULL, &err) == AP_EFIELD_ZERO, "zero: %s",
+    CHECK(ap_field_smooth(&v, zero, NULL, 0.5, NULL, out, NULL, &err) == AP_EFIELD_ZERO, "zero: %s",
           ap_status_code(err.status));
-    CHECK(ap_field_smooth(&v, zero, NULL, 0.0, out, NULL, &err) == AP_EINVAL, "weight 0");
+    CHECK(ap_field_smooth(&v, zero, NULL, 0.0, NULL, out, NULL, &err) == AP_EINVAL, "weight 0");
     int written = 0;
     for (int i = 0; i < 3 * nf; i++)
         written += out[i] != 7.0;
     CHECK(written == 0, "%d output values written on failure", written);
     struct ap_mesh closed = {4, 4, (double[]){0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1},
                              (int[]){0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}};
-    CHECK(ap_field_smooth(&closed, h, NULL, NAN, out, NULL, &err) == AP_ECLOSED, "closed: %s",
+    CHECK(ap_field_smooth(&closed, h, NULL, NAN, NULL, out, NULL, &err) == AP_ECLOSED, "closed: %s",
           ap_status_code(err.status));
     free(zero);
     free(none);
     free(h);
     free(out);
+    test_mesh_free(&m);
+}
+
+/* The direction and length solves run as two tasks: on two threads the
+ * result is the serial one, bit for bit. */
+static void test_two_threads_give_the_serial_result(void)
+{
+    struct test_mesh m;
+    CHECK(test_mesh_bumpy_patch(900, 9, &m) == 0, "mesh");
+    struct ap_mesh v = test_mesh_view(&m);
+    int nf = m.nf;
+    double *h = test_field_radial(&m, NULL, 0.5);
+    double *a = malloc(sizeof(double) * 3 * nf), *b = malloc(sizeof(double) * 3 * nf);
+    add_noise(h, nf, 0.3, 4, NULL);
+    for (int f = 0; f < nf; f += 7) /* lengths that vary: the length solve runs */
+        for (int k = 0; k < 3; k++)
+            h[3 * f + k] *= 2.0;
+    unsigned char *given = sparse_flags(nf, 5);
+    struct api_exec_pthreads ex;
+    api_exec_pthreads_init(&ex, 2);
+    for (int mode = 0; mode < 2; mode++) {
+        struct ap_error err;
+        const unsigned char *gv = mode ? given : NULL;
+        double w = mode ? NAN : 0.1;
+        CHECK(ap_field_smooth(&v, h, gv, w, NULL, a, NULL, &err) == AP_OK, "%s", err.detail);
+        CHECK(ap_field_smooth(&v, h, gv, w, &ex.exec, b, NULL, &err) == AP_OK, "%s", err.detail);
+        CHECK(memcmp(a, b, sizeof(double) * 3 * nf) == 0, "%s: threads change the result",
+              mode ? "hard" : "soft");
+    }
+    free(given);
+    free(h);
+    free(a);
+    free(b);
     test_mesh_free(&m);
 }
 
@@ -367,6 +403,7 @@ int main(int argc, char **argv)
         {"the length is harmonic: within the given lengths, null kept null",
          test_length_is_harmonic_between_the_given_lengths},
         {"bad input has its own status, outputs untouched", test_bad_input_has_its_own_status},
+        {"two threads give the serial result", test_two_threads_give_the_serial_result},
     };
     return test_main(argc, argv, cases, sizeof cases / sizeof cases[0]);
 }
