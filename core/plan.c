@@ -50,6 +50,7 @@ struct ap_plan {
     struct ap_mesh_terms terms;
     double *alpha; /* ring_start[nv] */
     struct ap_solver *solver;
+    bool coarse; /* a search step: looser solve, no distortion figures */
     double validate_ms, terms_ms;
 };
 
@@ -71,6 +72,7 @@ static void clear_error(struct ap_error *err)
 
 void ap_plan_set_coarse(struct ap_plan *p, bool coarse)
 {
+    p->coarse = coarse;
     ap_solver_set_tolerance(p->solver, coarse ? AP_PLAN_COARSE_RTOL : 0.0);
 }
 
@@ -279,8 +281,11 @@ static void measure_task(void *arg, int i)
         if (job->st[i] != AP_OK)
             ap_error_set(err, job->st[i], -1, "out of memory while checking validity");
         break;
-    case 2:
-        ap_distortion_measure(p->m, res->uv, p->o.directions, &res->distortion);
+    case 2: /* a search step ranks grids only */
+        if (p->coarse)
+            res->distortion = (struct ap_distortion){NAN, NAN, NAN, NAN, NAN, NAN};
+        else
+            ap_distortion_measure(p->m, res->uv, p->o.directions, &res->distortion);
         break;
     default:
         job->st[i] = summarize_betas(res, err);

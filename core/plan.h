@@ -51,9 +51,10 @@ enum ap_status ap_plan_run(struct ap_plan *p, double beta, struct ap_result *res
 void ap_plan_setup_ms(const struct ap_plan *p, double *validate, double *terms);
 
 /* Coarse runs (a search's steps, compared only with each other): the
- * iterative solver stops at AP_PLAN_COARSE_RTOL, enough to rank grids;
- * exact runs (the default) keep the UVs within about 1e-9 of a direct solve. */
-#define AP_PLAN_COARSE_RTOL 1e-7
+ * iterative solver stops at AP_PLAN_COARSE_RTOL, enough to rank grids, and
+ * the distortion figures are NaN (not measured); exact runs (the default)
+ * keep the UVs within about 1e-9 of a direct solve. */
+#define AP_PLAN_COARSE_RTOL 1e-5
 void ap_plan_set_coarse(struct ap_plan *p, bool coarse);
 
 void ap_plan_free(struct ap_plan *p); /* NULL-safe */

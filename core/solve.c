@@ -529,7 +529,9 @@ enum ap_status ap_solver_run(struct ap_solver *s, const double *alpha, double *u
     }
     double ru = relative_residual(&s->A, s->x, s->b);
     double rv = relative_residual(&s->A, s->x + n, s->b + n);
-    if (!(fmax(ru, rv) <= MAX_RESIDUAL))
+    /* A coarse run asked for less; the check still catches a diverged solve. */
+    double max_residual = fmax(MAX_RESIDUAL, 100.0 * s->rtol);
+    if (!(fmax(ru, rv) <= max_residual))
         return ap_error_set(err, AP_ESOLVE, -1,
                             "the solution is inaccurate: relative residual %.3g (u) / %.3g (v), "
                             "estimated reciprocal condition number %.3g",
