@@ -24,7 +24,11 @@ struct sweep_ctx {
     double best_rms;
     /* auto on the error field: */
     double *vdist, *density, *h;
-    double q, ramp; /* the field now in the plan; NaN: none yet */
+    struct ap_error_field_base *base; /* built once the density is known */
+    double q, ramp;                   /* the field now in the plan; NaN: none yet */
+    /* The first error field, kept in the plan (ap_plan_keep_field()) while
+     * the search tries other quantiles, for its way back; NULL: none. */
+    double *h_kept, kept_q, kept_ramp;
     struct ap_error core;
 };
 
@@ -110,13 +114,44 @@ static enum ap_status run_list(struct sweep_ctx *c)
 
 /* ------------------------------------------------------------ auto */
 
+static void swap_fields(struct sweep_ctx *c)
+{
+    double *h = c->h, q = c->q, ramp = c->ramp;
+    c->h = c->h_kept;
+    c->q = c->kept_q;
+    c->ramp = c->kept_ramp;
+    c->h_kept = h;
+    c->kept_q = q;
+    c->kept_ramp = ramp;
+}
+
+/* Before the first change of error field: the plan keeps the current one,
+ * whose buffer becomes h_kept (a spare takes its place). Only a speed-up:
+ * without memory for the spare nothing is kept. */
+static void keep_first_field(struct sweep_ctx *c, size_t nf)
+{
+    if (c->h_kept || isnan(c->q) || !(c->h_kept = malloc((3 * nf + 1) * sizeof *c->h)))
+        return;
+    ap_plan_keep_field(c->plan);
+    swap_fields(c);
+}
+
 /* The error field at (q, ramp) into the plan, unless it is there already. */
 static enum ap_status use_error_field(struct sweep_ctx *c, double q, double ramp)
 {
     if (q == c->q && ramp == c->ramp)
         return AP_OK;
+    if (c->h_kept && q == c->kept_q && ramp == c->kept_ramp) {
+        swap_fields(c); /* the plan swaps its terms back alike */
+        return ap_plan_set_field(c->plan, c->h, &c->core);
+    }
+    keep_first_field(c, (size_t)c->s->mesh.nf);
     struct ap_error_field_params fp = {q, ramp};
-    enum ap_status st = ap_field_from_error(&c->s->mesh, c->density, &fp, c->h, &c->core);
+    enum ap_status st = AP_OK;
+    if (!c->base)
+        st = ap_error_field_base_build(&c->s->mesh, c->density, &c->base, &c->core);
+    if (st == AP_OK)
+        st = ap_error_field_make(c->base, &fp, c->h, &c->core);
     if (st == AP_OK)
         st = ap_plan_set_field(c->plan, c->h, &c->core);
     if (st == AP_OK) {
@@ -206,7 +241,7 @@ static void add_setup_time(struct sweep_ctx *c)
 
 bool api_sweep_solve(struct api_request *r, struct api_solution *s, struct api_error *err)
 {
-    struct sweep_ctx c = {r, s, NULL, NULL, INFINITY, NULL, NULL, NULL, NAN, NAN, {0}};
+    struct sweep_ctx c = {.r = r, .s = s, .best_rms = INFINITY, .q = NAN, .ramp = NAN};
     double t0 = now_ms();
     if (!check_request(r, err))
         return false;
@@ -232,6 +267,8 @@ bool api_sweep_solve(struct api_request *r, struct api_solution *s, struct api_e
     free(c.vdist);
     free(c.density);
     free(c.h);
+    free(c.h_kept);
+    ap_error_field_base_free(c.base);
     if (st != AP_OK || !adopted) {
         ap_result_free(&s->res);
         return st != AP_OK ? api_fail_core(err, &c.core) : false;

@@ -60,6 +60,13 @@ void ap_face_error_density(const struct ap_mesh *m, const double *vertex_dist, d
     }
 }
 
+static double edge_length(const struct ap_mesh *m, int u, int v)
+{
+    const double *a = m->xyz + 3 * (size_t)u, *b = m->xyz + 3 * (size_t)v;
+    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                (a[2] - b[2]) * (a[2] - b[2]));
+}
+
 struct ranked {
     double key;
     int id;
@@ -73,55 +80,107 @@ static int cmp_ranked(const void *a, const void *b)
     return x->id - y->id;
 }
 
-/* The area-weighted Q-quantile of the densities: the smallest density T such
- * that the faces below T hold at least Q of the area. */
-static double area_quantile(const struct ap_mesh *m, const double *density, double q,
-                            struct ranked *r)
-{
-    double total = 0.0;
-    for (int f = 0; f < m->nf; f++) {
-        r[f].key = density[f];
-        r[f].id = f;
-        total += face_area(m, f);
-    }
-    qsort(r, (size_t)m->nf, sizeof *r, cmp_ranked);
-    double below = 0.0;
-    for (int i = 0; i < m->nf; i++) {
-        below += face_area(m, r[i].id);
-        if (below > q * total)
-            return r[i].key;
-    }
-    return r[m->nf - 1].key;
-}
-
-/* Undirected vertex adjacency in CSR form (each edge listed from both ends,
- * interior edges twice: harmless for Dijkstra). */
-struct adjacency {
-    int *start, *to;
+/* What every quantile shares: the faces by density with the running area
+ * below each, and the vertex graph with its edge lengths (CSR, each edge
+ * from both ends; an interior edge appears twice, harmless for Dijkstra). */
+struct ap_error_field_base {
+    const struct ap_mesh *m;
+    const double *density;
+    struct ranked *rank; /* nf, ascending density */
+    double *below;       /* nf: area of rank[0..i] */
+    int *start, *to;     /* nv + 1, 6 nf */
+    double *len;         /* 6 nf, aligned with to */
+    double diagonal;     /* of the bounding box */
 };
 
-static int adjacency_build(const struct ap_mesh *m, struct adjacency *a)
+static bool rank_faces(struct ap_error_field_base *b)
 {
-    a->start = calloc((size_t)m->nv + 1, sizeof *a->start);
-    a->to = malloc(6 * (size_t)m->nf * sizeof *a->to);
-    if (!a->start || !a->to)
-        return -1;
-    for (size_t i = 0; i < 3 * (size_t)m->nf; i++)
-        a->start[m->tri[i] + 1] += 2;
-    for (int v = 0; v < m->nv; v++)
-        a->start[v + 1] += a->start[v];
-    int *fill = malloc((size_t)m->nv * sizeof *fill);
-    if (!fill)
-        return -1;
-    memcpy(fill, a->start, (size_t)m->nv * sizeof *fill);
-    for (size_t f = 0; f < (size_t)m->nf; f++)
+    const struct ap_mesh *m = b->m;
+    b->rank = malloc(((size_t)m->nf + 1) * sizeof *b->rank);
+    b->below = malloc(((size_t)m->nf + 1) * sizeof *b->below);
+    if (!b->rank || !b->below)
+        return false;
+    for (int f = 0; f < m->nf; f++)
+        b->rank[f] = (struct ranked){b->density[f], f};
+    qsort(b->rank, (size_t)m->nf, sizeof *b->rank, cmp_ranked);
+    double sum = 0.0;
+    for (int i = 0; i < m->nf; i++)
+        b->below[i] = sum += face_area(m, b->rank[i].id);
+    return true;
+}
+
+static bool link_vertices(struct ap_error_field_base *b)
+{
+    const struct ap_mesh *m = b->m;
+    size_t nh = 6 * (size_t)m->nf + 1;
+    b->start = calloc((size_t)m->nv + 1, sizeof *b->start);
+    b->to = malloc(nh * sizeof *b->to);
+    b->len = malloc(nh * sizeof *b->len);
+    int *fill = malloc(((size_t)m->nv + 1) * sizeof *fill);
+    bool ok = b->start && b->to && b->len && fill;
+    for (size_t i = 0; ok && i < 3 * (size_t)m->nf; i++)
+        b->start[m->tri[i] + 1] += 2;
+    for (int v = 0; ok && v < m->nv; v++)
+        b->start[v + 1] += b->start[v];
+    if (ok)
+        memcpy(fill, b->start, (size_t)m->nv * sizeof *fill);
+    for (size_t f = 0; ok && f < (size_t)m->nf; f++)
         for (int k = 0; k < 3; k++) {
             int u = m->tri[3 * f + k], v = m->tri[3 * f + (k + 1) % 3];
-            a->to[fill[u]++] = v;
-            a->to[fill[v]++] = u;
+            double l = edge_length(m, u, v);
+            b->len[fill[u]] = l;
+            b->to[fill[u]++] = v;
+            b->len[fill[v]] = l;
+            b->to[fill[v]++] = u;
         }
     free(fill);
-    return 0;
+    return ok;
+}
+
+void ap_error_field_base_free(struct ap_error_field_base *b)
+{
+    if (!b)
+        return;
+    free(b->rank);
+    free(b->below);
+    free(b->start);
+    free(b->to);
+    free(b->len);
+    free(b);
+}
+
+enum ap_status ap_error_field_base_build(const struct ap_mesh *m, const double *density,
+                                         struct ap_error_field_base **out, struct ap_error *err)
+{
+    struct ap_error_field_base *b = calloc(1, sizeof *b);
+    *out = NULL;
+    if (b) {
+        b->m = m;
+        b->density = density;
+        b->diagonal = ap_bbox_diagonal(m->xyz, (size_t)m->nv);
+    }
+    if (!b || !rank_faces(b) || !link_vertices(b)) {
+        ap_error_field_base_free(b);
+        return ap_error_set(err, AP_ENOMEM, -1, "out of memory for the error field");
+    }
+    *out = b;
+    return AP_OK;
+}
+
+/* The area-weighted Q-quantile of the densities: the smallest density T such
+ * that the faces below T hold more than Q of the area (binary search). */
+static double area_quantile(const struct ap_error_field_base *b, double q)
+{
+    int nf = b->m->nf, lo = 0, hi = nf - 1;
+    double limit = q * b->below[nf - 1];
+    while (lo < hi) {
+        int mid = lo + (hi - lo) / 2;
+        if (b->below[mid] > limit)
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    return b->rank[lo].key;
 }
 
 /* A binary min-heap of (distance, vertex) with lazy deletion. */
@@ -170,27 +229,20 @@ static struct ranked heap_pop(struct heap *h)
     return top;
 }
 
-static double edge_length(const struct ap_mesh *m, int u, int v)
-{
-    const double *a = m->xyz + 3 * (size_t)u, *b = m->xyz + 3 * (size_t)v;
-    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-                (a[2] - b[2]) * (a[2] - b[2]));
-}
-
 /* D: multi-source Dijkstra from the vertices with D = 0 already set. */
-static int dijkstra(const struct ap_mesh *m, const struct adjacency *a, double *D)
+static int dijkstra(const struct ap_error_field_base *b, double *D)
 {
     struct heap h = {0};
-    for (int v = 0; v < m->nv; v++)
+    for (int v = 0; v < b->m->nv; v++)
         if (D[v] == 0.0 && heap_push(&h, 0.0, v))
             goto fail;
     while (h.n > 0) {
         struct ranked top = heap_pop(&h);
         if (top.key > D[top.id])
             continue;
-        for (int j = a->start[top.id]; j < a->start[top.id + 1]; j++) {
-            int w = a->to[j];
-            double d = top.key + edge_length(m, top.id, w);
+        for (int j = b->start[top.id]; j < b->start[top.id + 1]; j++) {
+            int w = b->to[j];
+            double d = top.key + b->len[j];
             if (d < D[w]) {
                 D[w] = d;
                 if (heap_push(&h, d, w))
@@ -233,25 +285,22 @@ static void face_gradient_direction(const struct ap_mesh *m, int f, const double
         g[c] = len > 0.0 ? g[c] / len : 0.0;
 }
 
-enum ap_status ap_field_from_error(const struct ap_mesh *m, const double *density,
+enum ap_status ap_error_field_make(const struct ap_error_field_base *b,
                                    const struct ap_error_field_params *p, double *directions,
                                    struct ap_error *err)
 {
+    const struct ap_mesh *m = b->m;
+    const double *density = b->density;
     if (!(p->quantile >= 0.0 && p->quantile < 1.0))
         return ap_error_set(err, AP_EINVAL, -1, "field quantile: must be in [0, 1), got %g",
                             p->quantile);
     if (!(p->ramp >= 0.0 && isfinite(p->ramp)))
         return ap_error_set(err, AP_EINVAL, -1, "field ramp: must be finite and >= 0, got %g",
                             p->ramp);
-    struct ranked *r = malloc((size_t)m->nf * sizeof *r);
-    double *D = malloc((size_t)m->nv * sizeof *D);
-    struct adjacency a = {0};
-    enum ap_status st = AP_OK;
-    if (!r || !D || adjacency_build(m, &a)) {
-        st = ap_error_set(err, AP_ENOMEM, -1, "out of memory for the error field");
-        goto done;
-    }
-    double T = area_quantile(m, density, p->quantile, r);
+    double *D = malloc(((size_t)m->nv + 1) * sizeof *D);
+    if (!D)
+        return ap_error_set(err, AP_ENOMEM, -1, "out of memory for the error field");
+    double T = area_quantile(b, p->quantile);
     for (int v = 0; v < m->nv; v++)
         D[v] = INFINITY;
     int hot = 0;
@@ -261,11 +310,11 @@ enum ap_status ap_field_from_error(const struct ap_mesh *m, const double *densit
             for (int k = 0; k < 3; k++)
                 D[m->tri[3 * (size_t)f + k]] = 0.0;
         }
-    if (hot > 0 && dijkstra(m, &a, D)) {
-        st = ap_error_set(err, AP_ENOMEM, -1, "out of memory for the error field");
-        goto done;
+    if (hot > 0 && dijkstra(b, D)) {
+        free(D);
+        return ap_error_set(err, AP_ENOMEM, -1, "out of memory for the error field");
     }
-    double width = p->ramp * ap_bbox_diagonal(m->xyz, (size_t)m->nv);
+    double width = p->ramp * b->diagonal;
     for (int f = 0; f < m->nf; f++) {
         double *h = directions + 3 * (size_t)f;
         const int *t = m->tri + 3 * (size_t)f;
@@ -276,10 +325,19 @@ enum ap_status ap_field_from_error(const struct ap_mesh *m, const double *densit
         for (int c = 0; c < 3; c++)
             h[c] *= mag;
     }
-done:
-    free(r);
     free(D);
-    free(a.start);
-    free(a.to);
+    return AP_OK;
+}
+
+enum ap_status ap_field_from_error(const struct ap_mesh *m, const double *density,
+                                   const struct ap_error_field_params *p, double *directions,
+                                   struct ap_error *err)
+{
+    struct ap_error_field_base *b;
+    enum ap_status st = ap_error_field_base_build(m, density, &b, err);
+    if (st != AP_OK)
+        return st;
+    st = ap_error_field_make(b, p, directions, err);
+    ap_error_field_base_free(b);
     return st;
 }

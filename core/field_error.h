@@ -34,4 +34,16 @@ enum ap_status ap_field_from_error(const struct ap_mesh *m, const double *densit
                                    const struct ap_error_field_params *p, double *directions,
                                    struct ap_error *err);
 
+/* The same in two steps, for several parameters on one density: the base
+ * (faces sorted by density with their areas, the vertex graph with its edge
+ * lengths) is built once; m and density are borrowed and must outlive it.
+ * Each make costs a Dijkstra and a pass over the faces. */
+struct ap_error_field_base;
+enum ap_status ap_error_field_base_build(const struct ap_mesh *m, const double *density,
+                                         struct ap_error_field_base **out, struct ap_error *err);
+enum ap_status ap_error_field_make(const struct ap_error_field_base *b,
+                                   const struct ap_error_field_params *p, double *directions,
+                                   struct ap_error *err);
+void ap_error_field_base_free(struct ap_error_field_base *b); /* NULL-safe */
+
 #endif

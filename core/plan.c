@@ -48,6 +48,11 @@ struct ap_plan {
     double *uv_boundary; /* 2nv: boundary UVs, interior 0 */
     int corners[4];
     struct ap_mesh_terms terms;
+    /* One earlier field kept by ap_plan_keep_field(): its terms (A only when
+     * the scheme recomputes A per field) and its directions. */
+    struct ap_mesh_terms kept;
+    const double *kept_directions;
+    bool keep_next;
     double *alpha; /* ring_start[nv] */
     struct ap_solver *solver;
     bool coarse; /* a search step: looser solve, no distortion figures */
@@ -85,6 +90,9 @@ void ap_plan_free(struct ap_plan *p)
     free(p->terms.A);
     free(p->terms.B);
     free(p->terms.beta_max);
+    free(p->kept.A);
+    free(p->kept.B);
+    free(p->kept.beta_max);
     free(p->uv_boundary);
     free(p->side);
     ap_topology_free(&p->topo);
@@ -154,48 +162,86 @@ fail:
     return st;
 }
 
+void ap_plan_keep_field(struct ap_plan *p)
+{
+    p->keep_next = true;
+}
+
+static void swap_terms(double **a, double **b)
+{
+    double *t = *a;
+    *a = *b;
+    *b = t;
+}
+
+/* The kept field becomes the current one and the current one is kept. */
+static void restore_kept(struct ap_plan *p)
+{
+    if (p->kept.A)
+        swap_terms(&p->terms.A, &p->kept.A);
+    swap_terms(&p->terms.B, &p->kept.B);
+    swap_terms(&p->terms.beta_max, &p->kept.beta_max);
+    const double *d = p->o.directions;
+    p->o.directions = p->kept_directions;
+    p->kept_directions = d;
+}
+
+/* old: the terms the new field replaced (A NULL when shared). Kept when
+ * ap_plan_keep_field() asked for it, else freed. */
+static void retire_terms(struct ap_plan *p, struct ap_mesh_terms *old, const double *directions)
+{
+    if (p->keep_next) {
+        free(p->kept.A);
+        free(p->kept.B);
+        free(p->kept.beta_max);
+        p->kept = *old;
+        p->kept_directions = directions;
+        p->keep_next = false;
+    } else {
+        free(old->A);
+        free(old->B);
+        free(old->beta_max);
+    }
+}
+
 enum ap_status ap_plan_set_field(struct ap_plan *p, const double *directions, struct ap_error *err)
 {
     size_t nv = (size_t)p->m->nv, nh = (size_t)p->topo.ring_start[nv] + 1;
     bool field_only = ap_scheme_uses_stretch(p->o.scheme);
-    struct ap_mesh_terms fresh = {NULL, NULL, NULL};
     double t0 = now_ms();
-    enum ap_status st;
 
     clear_error(err);
-    st = ap_directions_check(p->m, directions, err);
+    if (directions && directions == p->kept_directions) {
+        restore_kept(p);
+        p->terms_ms = now_ms() - t0;
+        return AP_OK;
+    }
+    enum ap_status st = ap_directions_check(p->m, directions, err);
     if (st != AP_OK)
         return st;
     /* Stretch schemes reread A (A_iso) and rewrite it unchanged: shared. */
-    fresh.A = field_only ? p->terms.A : malloc(nh * sizeof *fresh.A);
-    fresh.B = field_only ? malloc(nh * sizeof *fresh.B) : NULL;
-    fresh.beta_max = malloc(nv * sizeof *fresh.beta_max);
-    if (!fresh.A || (field_only && !fresh.B) || !fresh.beta_max) {
+    struct ap_mesh_terms fresh = {field_only ? p->terms.A : malloc(nh * sizeof *fresh.A),
+                                  field_only ? malloc(nh * sizeof *fresh.B) : NULL,
+                                  malloc(nv * sizeof *fresh.beta_max)};
+    if (!fresh.A || (field_only && !fresh.B) || !fresh.beta_max)
         st = ap_error_set(err, AP_ENOMEM, -1, "out of memory for a new direction field");
-        goto free_fresh;
+    else
+        st = ap_mesh_terms(p->m, &p->topo, directions, p->o.scheme, field_only, p->o.exec, &fresh,
+                           err);
+    if (st != AP_OK) {
+        if (!field_only)
+            free(fresh.A);
+        free(fresh.B);
+        free(fresh.beta_max);
+        return st;
     }
-    st = ap_mesh_terms(p->m, &p->topo, directions, p->o.scheme, field_only, p->o.exec, &fresh, err);
-    if (st != AP_OK)
-        goto free_fresh;
-    if (!field_only) {
-        double *t = p->terms.A;
-        p->terms.A = fresh.A;
-        fresh.A = t;
-    }
-    double *t = p->terms.B;
-    p->terms.B = fresh.B;
-    fresh.B = t;
-    t = p->terms.beta_max;
-    p->terms.beta_max = fresh.beta_max;
-    fresh.beta_max = t;
+    struct ap_mesh_terms old = {field_only ? NULL : p->terms.A, p->terms.B, p->terms.beta_max};
+    p->terms = fresh;
+    /* A buffer refilled in place is not the field it held: not restorable. */
+    retire_terms(p, &old, p->o.directions == directions ? NULL : p->o.directions);
     p->o.directions = directions;
     p->terms_ms = now_ms() - t0;
-free_fresh:
-    if (fresh.A != p->terms.A)
-        free(fresh.A);
-    free(fresh.B);
-    free(fresh.beta_max);
-    return st;
+    return AP_OK;
 }
 
 void ap_plan_setup_ms(const struct ap_plan *p, double *validate, double *terms)

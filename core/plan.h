@@ -38,6 +38,13 @@ enum ap_status ap_plan_create(const struct ap_mesh *m, const struct ap_options *
  * (AP_EDIRECTIONS naming the face, AP_ENOMEM) the plan keeps its old field. */
 enum ap_status ap_plan_set_field(struct ap_plan *p, const double *directions, struct ap_error *err);
 
+/* The field now in the plan is kept when the next ap_plan_set_field()
+ * replaces it (one field is kept; an earlier kept one is dropped): setting
+ * it again, by the same pointer with the same contents, swaps it back
+ * without recomputing, and keeps the one it replaces. A search that tries
+ * other fields and returns to the first uses it. */
+void ap_plan_keep_field(struct ap_plan *p);
+
 /* Computes the parameterization at beta (finite, >= 0; AP_EINVAL otherwise)
  * and fills *res exactly as ap_parameterize() does, except that res->ms
  * counts this run's stages only (validate is 0; the plan's own cost is in

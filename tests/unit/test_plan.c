@@ -276,6 +276,60 @@ static void test_set_field(void)
     free(tm.tri);
 }
 
+/* Runs p at beta 3 and compares with ap_parameterize() on field h. */
+static void check_run_equals_field(struct ap_plan *p, const struct ap_mesh *m, struct ap_options o,
+                                   const double *h, const char *what)
+{
+    struct ap_result a, b;
+    struct ap_error err;
+    o.directions = h;
+    o.beta = 3.0;
+    CHECK(ap_plan_run(p, 3.0, &a, &err) == AP_OK, "%s: %s", what, err.detail);
+    CHECK(ap_parameterize(m, &o, &b, &err) == AP_OK, "%s: %s", what, err.detail);
+    CHECK(same_doubles(a.uv, b.uv, 2 * m->nv) && same_doubles(a.beta_max, b.beta_max, m->nv),
+          "%s: the kept field's result differs", what);
+    ap_result_free(&a);
+    ap_result_free(&b);
+}
+
+/* keep_field: back to the kept field without recomputing it, and the
+ * field it replaces is kept in turn. */
+static void test_kept_field(void)
+{
+    struct test_mesh tm;
+    CHECK(test_mesh_bumpy_patch(1500, 3, &tm) == 0, "out of memory");
+    double c2[3] = {0.4, -0.3, 0.0}, c3[3] = {-0.5, 0.2, 0.0};
+    double *h1 = test_field_radial(&tm, NULL, 1.0), *h2 = test_field_radial(&tm, c2, 0.5),
+           *h3 = test_field_radial(&tm, c3, 2.0);
+    struct ap_mesh m = test_mesh_view(&tm);
+    const enum ap_scheme schemes[] = {AP_SCHEME_CLAMPED, AP_SCHEME_FLOATER};
+    for (int s = 0; s < 2; s++) {
+        struct ap_options o;
+        struct ap_plan *p = NULL;
+        struct ap_error err;
+        ap_options_init(&o);
+        o.scheme = schemes[s];
+        o.directions = h1;
+        CHECK(ap_plan_create(&m, &o, &p, &err) == AP_OK, "%s", err.detail);
+        if (!p)
+            continue;
+        ap_plan_keep_field(p);
+        CHECK(ap_plan_set_field(p, h2, &err) == AP_OK, "%s", err.detail);
+        CHECK(ap_plan_set_field(p, h3, &err) == AP_OK, "%s", err.detail);
+        check_run_equals_field(p, &m, o, h3, "h3");
+        CHECK(ap_plan_set_field(p, h1, &err) == AP_OK, "%s", err.detail);
+        check_run_equals_field(p, &m, o, h1, "h1, restored");
+        CHECK(ap_plan_set_field(p, h3, &err) == AP_OK, "%s", err.detail);
+        check_run_equals_field(p, &m, o, h3, "h3, restored in turn");
+        ap_plan_free(p);
+    }
+    free(h1);
+    free(h2);
+    free(h3);
+    free(tm.xyz);
+    free(tm.tri);
+}
+
 /* An executor that runs the tasks last to first, in the calling thread. */
 static void reversed_for(void *ctx, int ntasks, void (*task)(void *arg, int i), void *arg)
 {
@@ -328,6 +382,7 @@ int main(int argc, char **argv)
          test_sweep_equals_separate},
         {"set_field equals a plan made with that field; bad input leaves the plan usable",
          test_set_field},
+        {"a kept field comes back as it was, and keeps the one it replaces", test_kept_field},
         {"results do not depend on how the executor runs the tasks", test_executor_invariance},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
