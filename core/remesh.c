@@ -8,7 +8,12 @@
  * UV triangle (ties: lowest face id), with the barycentrics of that closest
  * point, which lie in [0,1] by construction.
  *
- * Spatial index: a uniform grid of gx x gy buckets over the UV bounding box,
+ * First pass: the faces in ascending order each test the lattice samples in
+ * their bounding box that no lower face took (O(faces + samples) on a map
+ * whose faces do not overlap). Samples it leaves (none on a bijective map
+ * but rounding at the boundary), or all of them when the boxes overlap too
+ * much (folded UVs), go through the spatial index:
+ * a uniform grid of gx x gy buckets over the UV bounding box,
  * about one bucket per triangle; each triangle is listed in every bucket its
  * (slightly enlarged) bounding box overlaps (CSR: bucket_start/bucket_face).
  * Containment looks only at the sample's bucket. The closest-point search
@@ -292,13 +297,115 @@ static int nearest(const struct ap_mesh *m, const double *uv, const struct index
     return best_face;
 }
 
+/* The lattice indices k in [0, n) with lo <= k/(n-1) <= hi, the sample
+ * coordinate computed exactly as ap_remesh_grid() does: k0 > k1 when none. */
+static void lattice_range(double lo, double hi, int n, int *k0, int *k1)
+{
+    double s = n - 1;
+    int a = clampi((int)fmax(-1.0, fmin(ceil(lo * s), n)) - 1, 0, n - 1);
+    int b = clampi((int)fmax(-1.0, fmin(floor(hi * s), n)) + 1, 0, n - 1);
+    while (a <= b && (double)a / s < lo)
+        a++;
+    while (b >= a && (double)b / s > hi)
+        b--;
+    *k0 = a;
+    *k1 = b;
+}
+
+/* Every sample inside some face: the faces in ascending order, each testing
+ * the lattice samples of its bounding box that no lower face took. Returns
+ * the samples left (g->face -1) or -1 when the boxes hold more than budget
+ * candidates (folded UVs: the bucket index does it in bounded work). */
+static long scan_faces(const struct ap_mesh *m, const double *uv, int rows, int cols, long budget,
+                       struct ap_grid *g)
+{
+    long candidates = 0, taken = 0;
+    for (int f = 0; f < m->nf; f++) {
+        const int *t = m->tri + 3 * (size_t)f;
+        double lo[2], hi[2];
+        int i0, i1, j0, j1;
+        tri_bbox(uv, t, lo, hi);
+        lattice_range(lo[0], hi[0], cols, &i0, &i1);
+        lattice_range(lo[1], hi[1], rows, &j0, &j1);
+        if (i0 > i1 || j0 > j1)
+            continue;
+        if ((candidates += (long)(i1 - i0 + 1) * (j1 - j0 + 1)) > budget)
+            return -1;
+        for (int j = j0; j <= j1; j++)
+            for (int i = i0; i <= i1; i++) {
+                size_t k = (size_t)j * cols + i;
+                if (g->face[k] < 0 && contains(uv, t, (double)i / (cols - 1),
+                                               (double)j / (rows - 1), g->bary + 3 * k)) {
+                    g->face[k] = f;
+                    taken++;
+                }
+            }
+    }
+    return (long)rows * cols - taken;
+}
+
+/* The samples scan_faces() left, or all of them (scanned false), through the
+ * bucket index: containment in the sample's bucket, else the nearest face. */
+static enum ap_status index_samples(const struct ap_mesh *m, const double *uv, bool scanned,
+                                    struct ap_grid *g, struct ap_error *err)
+{
+    struct index ix = {0};
+    enum ap_status st = index_build(m, uv, &ix, err);
+    int *stamp = st == AP_OK ? malloc(((size_t)m->nf + 1) * sizeof *stamp) : NULL;
+    if (st == AP_OK && !stamp)
+        st = ap_error_set(err, AP_ENOMEM, -1, "no memory for the nearest-face search");
+    for (int f = 0; stamp && f < m->nf; f++)
+        stamp[f] = -1;
+    for (int s = 0; stamp && s < g->rows * g->cols; s++) {
+        double x = (double)(s % g->cols) / (g->cols - 1), y = (double)(s / g->cols) / (g->rows - 1);
+        double *b = g->bary + 3 * (size_t)s;
+        size_t k = (size_t)row_of(&ix, y) * ix.gx + col_of(&ix, x);
+        if (scanned && g->face[s] >= 0)
+            continue;
+        g->face[s] = -1;
+        for (int e = ix.start[k]; !scanned && e < ix.start[k + 1]; e++)
+            if (contains(uv, m->tri + 3 * (size_t)ix.face[e], x, y, b)) {
+                g->face[s] = ix.face[e]; /* ascending: the first hit is the lowest id */
+                break;
+            }
+        if (g->face[s] < 0)
+            g->face[s] = nearest(m, uv, &ix, x, y, stamp, s, b);
+        assert(g->face[s] >= 0 && g->face[s] < m->nf); /* some face is always nearest */
+    }
+    free(stamp);
+    free(ix.start);
+    free(ix.face);
+    return st;
+}
+
+static enum ap_status check_uv(const struct ap_mesh *m, const double *uv, struct ap_error *err)
+{
+    for (int v = 0; v < m->nv; v++)
+        if (!isfinite(uv[2 * (size_t)v]) || !isfinite(uv[2 * (size_t)v + 1]))
+            return ap_error_set(err, AP_EINVAL, v, "UV of vertex %d is not finite", v);
+    return AP_OK;
+}
+
+/* Each sample's 3D point from its face and barycentrics. */
+static void interpolate(const struct ap_mesh *m, struct ap_grid *g)
+{
+    for (size_t s = 0; s < (size_t)g->rows * g->cols; s++) {
+        const int *t = m->tri + 3 * (size_t)g->face[s];
+        const double *b = g->bary + 3 * s;
+        for (int c = 0; c < 3; c++)
+            g->points[3 * s + c] = b[0] * m->xyz[3 * (size_t)t[0] + c] +
+                                   b[1] * m->xyz[3 * (size_t)t[1] + c] +
+                                   b[2] * m->xyz[3 * (size_t)t[2] + c];
+    }
+}
+
+/* A face's box holds about one sample on a sane map; past this many per face
+ * and sample the boxes overlap (folded UVs) and the index is cheaper. */
+#define SCAN_BUDGET_PER_ITEM 8
+
 enum ap_status ap_remesh_grid(const struct ap_mesh *m, const double *uv, int rows, int cols,
                               struct ap_grid *g, struct ap_error *err)
 {
-    struct index ix = {0};
-    int *stamp = NULL;
-    enum ap_status st;
-
     g->rows = g->cols = 0;
     g->points = g->bary = NULL;
     g->face = NULL;
@@ -311,61 +418,34 @@ enum ap_status ap_remesh_grid(const struct ap_mesh *m, const double *uv, int row
     if ((long long)rows * cols > INT_MAX)
         return ap_error_set(err, AP_ELIMIT, -1, "grid %d x %d has more than %d samples", rows, cols,
                             INT_MAX);
-    size_t ns = (size_t)rows * (size_t)cols;
-    st = index_build(m, uv, &ix, err);
+    enum ap_status st = check_uv(m, uv, err);
     if (st != AP_OK)
-        goto out_free;
+        return st;
+    size_t ns = (size_t)rows * (size_t)cols;
     g->points = malloc(3 * ns * sizeof *g->points);
     g->bary = malloc(3 * ns * sizeof *g->bary);
     g->face = malloc(ns * sizeof *g->face);
-    stamp = malloc((size_t)m->nf * sizeof *stamp);
-    if (!g->points || !g->bary || !g->face || !stamp) {
+    if (!g->points || !g->bary || !g->face) {
         st = ap_error_set(err, AP_ENOMEM, -1, "no memory for a %d x %d grid", rows, cols);
-        goto out_free;
+    } else {
+        g->rows = rows;
+        g->cols = cols;
+        for (size_t s = 0; s < ns; s++)
+            g->face[s] = -1;
+        long left =
+            scan_faces(m, uv, rows, cols, SCAN_BUDGET_PER_ITEM * ((long)m->nf + (long)ns), g);
+        if (left != 0)
+            st = index_samples(m, uv, left > 0, g, err);
     }
-    for (int f = 0; f < m->nf; f++)
-        stamp[f] = -1;
-
-    for (int j = 0; j < rows; j++) {
-        double y = (double)j / (rows - 1);
-        for (int i = 0; i < cols; i++) {
-            double x = (double)i / (cols - 1);
-            size_t s = (size_t)j * cols + i;
-            double *b = g->bary + 3 * s;
-            int face = -1;
-            size_t k = (size_t)row_of(&ix, y) * ix.gx + col_of(&ix, x);
-            for (int e = ix.start[k]; e < ix.start[k + 1]; e++) {
-                int f = ix.face[e]; /* ascending: the first hit is the lowest id */
-                if (contains(uv, m->tri + 3 * (size_t)f, x, y, b)) {
-                    face = f;
-                    break;
-                }
-            }
-            if (face < 0)
-                face = nearest(m, uv, &ix, x, y, stamp, (int)s, b);
-            assert(face >= 0 && face < m->nf); /* some face is always nearest */
-            const int *t = m->tri + 3 * (size_t)face;
-            for (int c = 0; c < 3; c++)
-                g->points[3 * s + c] = b[0] * m->xyz[3 * (size_t)t[0] + c] +
-                                       b[1] * m->xyz[3 * (size_t)t[1] + c] +
-                                       b[2] * m->xyz[3 * (size_t)t[2] + c];
-            g->face[s] = face;
-        }
-    }
-    g->rows = rows;
-    g->cols = cols;
-    st = AP_OK;
-
-out_free:
     if (st != AP_OK) {
         free(g->points);
         free(g->bary);
         free(g->face);
         g->points = g->bary = NULL;
         g->face = NULL;
+        g->rows = g->cols = 0;
+        return st;
     }
-    free(stamp);
-    free(ix.start);
-    free(ix.face);
-    return st;
+    interpolate(m, g);
+    return AP_OK;
 }

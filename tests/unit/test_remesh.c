@@ -149,6 +149,58 @@ static void test_outside_gets_closest_point(void)
     test_mesh_free(&tm);
 }
 
+/* The lowest face id that contains (x, y) by bary_of (margin m on every
+ * coordinate), or -1. */
+static int brute_lowest(const double *uv, const int *tri, int nf, double x, double y, double m)
+{
+    for (int f = 0; f < nf; f++) {
+        double l[3];
+        bary_of(uv, tri + 3 * f, x, y, l);
+        if (l[0] >= m && l[1] >= m && l[2] >= m)
+            return f;
+    }
+    return -1;
+}
+
+/* The first pass (a bijective map) and the bucket index (random UVs: every
+ * box overlaps many samples) agree with brute force: the lowest containing
+ * face, judged away from the tolerance band. */
+static void test_lowest_containing_face_on_both_paths(void)
+{
+    struct test_mesh tm;
+    CHECK(test_mesh_grid(14, 14, TEST_DIAG_RANDOM, 77, &tm) == 0, "out of memory");
+    struct ap_mesh m = {tm.nv, tm.nf, tm.xyz, tm.tri};
+    struct test_rng r;
+    test_rng_seed(&r, 5);
+    for (int path = 0; path < 2; path++) {
+        double *uv = xy_of(tm.xyz, tm.nv);
+        for (int v = 0; path == 1 && v < tm.nv; v++) {
+            uv[2 * v] = test_rng_range(&r, -0.1, 1.1);
+            uv[2 * v + 1] = test_rng_range(&r, -0.1, 1.1);
+        }
+        struct ap_grid g;
+        struct ap_error err = {0};
+        int rows = 17, cols = 19, checked = 0;
+        CHECK(ap_remesh_grid(&m, uv, rows, cols, &g, &err) == AP_OK, "%s", err.detail);
+        for (int s = 0; s < rows * cols && g.face; s++) {
+            double x = (double)(s % cols) / (cols - 1), y = (double)(s / cols) / (rows - 1);
+            int clear = brute_lowest(uv, tm.tri, tm.nf, x, y, 1e-9);
+            int loose = brute_lowest(uv, tm.tri, tm.nf, x, y, -1e-9);
+            if (clear < 0 || clear != loose)
+                continue; /* outside, or on an edge: the tolerance decides */
+            checked++;
+            CHECK(g.face[s] == clear, "path %d sample %d: face %d, lowest containing %d", path, s,
+                  g.face[s], clear);
+        }
+        CHECK(checked > rows * cols / 2, "path %d: only %d samples checked", path, checked);
+        free(g.points);
+        free(g.face);
+        free(g.bary);
+        free(uv);
+    }
+    test_mesh_free(&tm);
+}
+
 static void test_degenerate_uv_triangles(void)
 {
     /* every vertex of a 5x5 grid collapsed onto the diagonal u = v: all UV
@@ -210,6 +262,8 @@ int main(int argc, char **argv)
          test_outside_gets_closest_point},
         {"zero-area UV triangles: closest point, no division by zero",
          test_degenerate_uv_triangles},
+        {"the lowest containing face, by the first pass and by the bucket index",
+         test_lowest_containing_face_on_both_paths},
         {"a grid smaller than 2x2 is AP_EINVAL, over INT_MAX samples AP_ELIMIT", test_bad_size},
     };
     return test_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
