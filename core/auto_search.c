@@ -31,9 +31,9 @@ void ap_auto_config_init(struct ap_auto_config *c)
     c->golden = 2;
     c->quantile = 0.8;
     c->ramp = 0.05;
-    c->nalt = 2;
-    c->alt_quantile[0] = 0.7;
-    c->alt_quantile[1] = 0.9;
+    c->nalt = 1; /* 0.7 as a second one never won on the benchmark (docs/auto.md) */
+    c->alt_quantile[0] = 0.9;
+    c->alt_quantile[1] = 0.7;
 }
 
 struct search {

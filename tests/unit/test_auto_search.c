@@ -97,13 +97,15 @@ static void test_quantile_stage_picks_the_better_region(void)
 {
     struct ap_auto_config c;
     ap_auto_config_init(&c);
-    struct synthetic s = {20.0, c.alt_quantile[1], 5.0, 0, 0, 0, false};
+    double q = c.alt_quantile[c.nalt - 1]; /* the last alternative tried */
+    struct synthetic s = {20.0, q, 5.0, 0, 0, 0, false};
     struct ap_auto_ops ops = {&s, synthetic_eval};
     struct ap_auto_point best;
     double rms;
     struct ap_error err = {0};
+    CHECK(c.nalt >= 1, "the default search tries another quantile");
     CHECK(ap_auto_search(&ops, &c, &best, &rms, NULL, &err) == AP_OK, "%s", err.detail);
-    CHECK(best.quantile == c.alt_quantile[1], "chose Q %g", best.quantile);
+    CHECK(best.quantile == q, "chose Q %g", best.quantile);
 }
 
 static void test_errors_stop_the_search(void)
