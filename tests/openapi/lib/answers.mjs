@@ -110,23 +110,33 @@ export function mainCases(f) {
   ];
 }
 
-// A full queue (--workers 1 --queue 1): two slow jobs hold the worker and
-// the queue; while they do, /readyz is 503 and a POST is 503 queue_full;
-// then both answer 200. Returns [{what, status, code, answer}].
-export async function queueCases(u, f) {
-  const slow = gridObj(220);
-  const jobs = [0, 1].map(() => request(u, "POST", T, obj(slow)));
-  const out = [];
-  const until = Date.now() + 10000;
-  let ready = await request(u, "GET", "/readyz");
-  while (ready.status !== 503 && Date.now() < until) {
+// Polls GET /metrics until the gauge `name` reads `value` (10 s at most).
+async function gaugeReaches(u, name, value) {
+  const line = new RegExp(`^${name} (\\d+)$`, "m");
+  for (const until = Date.now() + 10000; Date.now() < until; ) {
+    const m = line.exec((await request(u, "GET", "/metrics")).body);
+    if (m && Number(m[1]) === value) return true;
     await new Promise((r) => setTimeout(r, 5));
-    ready = await request(u, "GET", "/readyz");
   }
-  out.push({ what: "GET /readyz with a full queue", status: 503, answer: ready });
+  return false;
+}
+
+// A full queue (--workers 1 --queue 1): a long job holds the worker (beta=auto
+// with a grid on 48k vertices: seconds), a second one waits in the queue,
+// each sent once the daemon's gauges show the one before in place; then
+// /readyz is 503 and a POST is 503 queue_full, and both jobs answer 200.
+// Returns [{what, status, code, answer}].
+export async function queueCases(u, f) {
+  const slow = gridObj(220), long = `${T}?beta=auto&grid=48x48`;
+  const first = request(u, "POST", long, obj(slow));
+  await gaugeReaches(u, "anisoparam_workers_busy", 1);
+  const second = request(u, "POST", T, obj(slow));
+  await gaugeReaches(u, "anisoparam_queue_depth", 1);
+  const out = [];
+  out.push({ what: "GET /readyz with a full queue", status: 503, answer: await request(u, "GET", "/readyz") });
   out.push({ what: "HEAD /readyz with a full queue", status: 503, answer: await request(u, "HEAD", "/readyz") });
   out.push({ what: "POST with a full queue", status: 503, code: "queue_full", answer: await request(u, "POST", T, obj(f.tiny)) });
-  for (const [i, a] of (await Promise.all(jobs)).entries())
+  for (const [i, a] of (await Promise.all([first, second])).entries())
     out.push({ what: `slow job ${i + 1} (48k vertices)`, status: 200, answer: a });
   return out;
 }
