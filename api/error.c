@@ -91,6 +91,13 @@ static const struct entry api_table[API_CODE_COUNT] = {
     [API_CODE_MALFORMED_PLY] = {400, "malformed_ply", "the PLY mesh cannot be parsed"},
     [API_CODE_MALFORMED_ENCODING] = {400, "malformed_encoding",
                                      "the compressed request body cannot be decoded"},
+    [API_CODE_MALFORMED_REQUEST] = {400, "malformed_request",
+                                    "the request's framing or URL is malformed or ambiguous"},
+    [API_CODE_URI_TOO_LONG] = {414, "uri_too_long", "the URL or its query is over the limit"},
+    [API_CODE_HEADERS_TOO_LARGE] = {431, "headers_too_large",
+                                    "the request headers are over the limit"},
+    [API_CODE_HTTP_VERSION] = {505, "http_version_not_supported",
+                               "the HTTP version is not supported"},
 };
 
 bool api_fail(struct api_error *err, enum api_code code, const char *fmt, ...)

@@ -40,6 +40,10 @@ enum api_code {
     API_CODE_FILE_UNWRITABLE,      /* CLI only: an output file cannot be written */
     API_CODE_MALFORMED_PLY,        /* 400 (PLY header or data) */
     API_CODE_MALFORMED_ENCODING,   /* 400: a gzip/deflate body that does not decode */
+    API_CODE_MALFORMED_REQUEST,    /* 400: ambiguous framing, no Host, a bad escape */
+    API_CODE_URI_TOO_LONG,         /* 414: the URL or its query is over the limit */
+    API_CODE_HEADERS_TOO_LARGE,    /* 431 */
+    API_CODE_HTTP_VERSION,         /* 505 */
     API_CODE_COUNT
 };
 

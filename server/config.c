@@ -16,6 +16,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 enum kind { K_TEXT, K_INT, K_LONG, K_SIZE, K_GRID, K_SECONDS, K_ENUM };
@@ -34,6 +35,19 @@ static long online_cpus(void)
 {
     long n = sysconf(_SC_NPROCESSORS_ONLN);
     return n > 0 && n < 1024 ? n : 1;
+}
+
+/* As many connections as file descriptors allow: the hard RLIMIT_NOFILE
+ * (main raises the soft limit to it), less a margin for the daemon's own
+ * descriptors (listen socket, pipes, libraries). */
+static long fd_limit_connections(void)
+{
+    struct rlimit rl;
+    long margin = 128, cap = 1L << 20;
+    if (getrlimit(RLIMIT_NOFILE, &rl) != 0)
+        return 1024 - margin;
+    long hard = rl.rlim_max == RLIM_INFINITY || rl.rlim_max > (rlim_t)cap ? cap : (long)rl.rlim_max;
+    return hard - margin > 16 ? hard - margin : 16;
 }
 
 static const char *const log_formats[] = {"text", "json", NULL};
@@ -59,6 +73,14 @@ static const struct setting settings[] = {
     {"http-threads", F(http_threads), K_INT, 1, 1024, NULL, NULL, "2", "N", "HTTP polling threads"},
     {"idle-timeout", F(idle_timeout), K_SECONDS, 1, 1e7, NULL, NULL, "60", "S",
      "seconds an idle or stalled connection lives"},
+    {"header-timeout", F(header_timeout), K_SECONDS, 0.1, 1e7, NULL, NULL, "10", "S",
+     "seconds for a whole request header, however it trickles (also the body's grace)"},
+    {"body-min-rate", F(body_min_rate), K_SIZE, 0, (double)SIZE_MAX, NULL, NULL, "1K", "BYTES",
+     "bytes/s a body must average after its grace, 0 = off"},
+    {"max-connections", F(max_connections), K_INT, 1, INT_MAX, NULL, fd_limit_connections, "auto",
+     "N", "open connections in all (auto: the file-descriptor limit less 128)"},
+    {"max-connections-per-ip", F(max_connections_per_ip), K_INT, 0, INT_MAX, NULL, NULL, "32", "N",
+     "open connections from one client address, 0 = no limit"},
     {"log-format", F(log_format), K_ENUM, 0, 0, log_formats, NULL, "text", "text|json",
      "request log format"},
 };

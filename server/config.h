@@ -25,6 +25,11 @@ struct srv_config {
     double job_timeout;  /* seconds from arrival to answer */
     double grace;        /* seconds to drain on SIGTERM */
     double idle_timeout; /* seconds an idle or stalled connection lives */
+    /* Connection guards (server/conn_guard.h). */
+    double header_timeout;      /* seconds for a whole request header */
+    size_t body_min_rate;       /* bytes/s a body must keep after its grace; 0 = off */
+    int max_connections;        /* open connections in all */
+    int max_connections_per_ip; /* open connections from one address; 0 = no limit */
     int log_format;      /* enum srv_log_format */
 };
 

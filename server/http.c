@@ -17,9 +17,20 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include "platform/fd_limit.h"
 #include "server/http_request.h"
 #include "server/log.h"
 #include "server/routes.h"
+
+/* Bytes of a chunked body read past --max-body before the connection is
+ * closed instead of answered. */
+#define DISCARD_MAX ((size_t)16 << 20)
+
+/* libmicrohttpd's memory per connection (request line, headers, read
+ * buffer): well above the limits http_framing.c enforces, so that they, not
+ * libmicrohttpd's HTML answers, refuse requests that pass them. Pages are
+ * touched only as bytes arrive. */
+#define SRV_CONNECTION_MEMORY ((size_t)512 * 1024)
 
 struct route {
     const char *method, *path;
@@ -69,6 +80,19 @@ static enum MHD_Result first_call(struct request *rq, struct MHD_Connection *con
     return srv_post_begin(rq, conn);
 }
 
+/* The first call: the request line and headers are in. */
+static enum MHD_Result headers_in(struct request *rq, struct MHD_Connection *conn,
+                                  const char *method, const char *version)
+{
+    enum MHD_Result r;
+    srv_guard_headers_in(conn);
+    if (srv_framing_check(rq, conn, version, &r))
+        r = first_call(rq, conn, method);
+    if (rq->phase == PH_DONE)
+        srv_guard_body_done(conn); /* answered: the body will not be read */
+    return r;
+}
+
 static enum MHD_Result access_handler(void *cls, struct MHD_Connection *conn, const char *url,
                                       const char *method, const char *version,
                                       const char *upload_data, size_t *upload_data_size,
@@ -76,7 +100,6 @@ static enum MHD_Result access_handler(void *cls, struct MHD_Connection *conn, co
 {
     struct srv_server *s = cls;
     struct request *rq = *con_cls;
-    (void)version;
     if (!rq) {
         rq = calloc(1, sizeof *rq);
         if (!rq)
@@ -89,8 +112,12 @@ static enum MHD_Result access_handler(void *cls, struct MHD_Connection *conn, co
         snprintf(rq->path, sizeof rq->path, "%s", url);
         atomic_fetch_add(&s->in_flight, 1);
         *con_cls = rq;
-        return first_call(rq, conn, method);
+        return headers_in(rq, conn, method, version);
     }
+    if (*upload_data_size)
+        srv_guard_body_bytes(conn, *upload_data_size);
+    else
+        srv_guard_body_done(conn);
     switch (rq->phase) {
     case PH_GET:
         if (*upload_data_size) {
@@ -102,6 +129,10 @@ static enum MHD_Result access_handler(void *cls, struct MHD_Connection *conn, co
         if (*upload_data_size) {
             srv_post_body_piece(rq, upload_data, *upload_data_size);
             *upload_data_size = 0;
+            /* A chunked body past --max-body is read on (to answer 413 at
+             * its end) only so far: a chunk size of 2^64-1 never ends. */
+            if (rq->too_large && rq->received - s->cfg.max_body > DISCARD_MAX)
+                return MHD_NO;
             return MHD_YES;
         }
         return srv_post_end(rq, conn);
@@ -118,7 +149,7 @@ static void request_completed(void *cls, struct MHD_Connection *conn, void **con
 {
     struct srv_server *s = cls;
     struct request *rq = *con_cls;
-    (void)conn;
+    srv_guard_request_done(conn);
     if (!rq)
         return;
     *con_cls = NULL;
@@ -183,14 +214,34 @@ bool srv_http_start(struct srv_server *s, char *url, size_t urllen, char *err, s
         return false;
     }
     s->quiesced = false;
-    s->mhd = MHD_start_daemon(flags, (uint16_t)s->cfg.port, NULL, NULL, access_handler, s,
-                              MHD_OPTION_EXTERNAL_LOGGER, mhd_log, NULL, MHD_OPTION_SOCK_ADDR, sa,
-                              MHD_OPTION_THREAD_POOL_SIZE, (unsigned)s->cfg.http_threads,
-                              MHD_OPTION_NOTIFY_COMPLETED, request_completed, s,
-                              MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)ceil(s->cfg.idle_timeout),
-                              MHD_OPTION_CONNECTION_MEMORY_LIMIT, (size_t)256 * 1024,
-                              MHD_OPTION_LISTEN_BACKLOG_SIZE, (unsigned)1024, MHD_OPTION_END);
+    long fds = platform_raise_fd_limit(); /* --max-connections' default reads the hard limit */
+    char msg[200];
+    snprintf(msg, sizeof msg,
+             "at most %d connections, %d per address (%ld file descriptors); headers within %g s, "
+             "bodies at %zu bytes/s or more",
+             s->cfg.max_connections, s->cfg.max_connections_per_ip, fds, s->cfg.header_timeout,
+             s->cfg.body_min_rate);
+    srv_log_event(msg);
+    s->guard = srv_guard_create(&s->cfg, s->metrics);
+    if (!s->guard) {
+        snprintf(err, errlen, "cannot start the connection guard");
+        return false;
+    }
+    /* The guard enforces --max-connections (and logs, counts); libmicrohttpd's
+     * own limit, split among its threads, is only a backstop above it. */
+    unsigned backstop = (unsigned)s->cfg.max_connections + 4u * (unsigned)s->cfg.http_threads;
+    s->mhd = MHD_start_daemon(
+        flags, (uint16_t)s->cfg.port, srv_guard_accept, s->guard, access_handler, s,
+        MHD_OPTION_EXTERNAL_LOGGER, mhd_log, NULL, MHD_OPTION_SOCK_ADDR, sa,
+        MHD_OPTION_THREAD_POOL_SIZE, (unsigned)s->cfg.http_threads, MHD_OPTION_NOTIFY_COMPLETED,
+        request_completed, s, MHD_OPTION_NOTIFY_CONNECTION, srv_guard_notify, s->guard,
+        MHD_OPTION_URI_LOG_CALLBACK, srv_guard_uri, s->guard, MHD_OPTION_CONNECTION_LIMIT,
+        backstop, MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)ceil(s->cfg.idle_timeout),
+        MHD_OPTION_CONNECTION_MEMORY_LIMIT, SRV_CONNECTION_MEMORY, MHD_OPTION_LISTEN_BACKLOG_SIZE,
+        (unsigned)1024, MHD_OPTION_END);
     if (!s->mhd) {
+        srv_guard_free(s->guard);
+        s->guard = NULL;
         snprintf(err, errlen, "cannot listen on %s port %d: %s", s->cfg.bind, s->cfg.port,
                  strerror(errno));
         return false;
@@ -220,4 +271,6 @@ void srv_http_stop(struct srv_server *s)
     if (s->mhd)
         MHD_stop_daemon(s->mhd);
     s->mhd = NULL;
+    srv_guard_free(s->guard); /* after every connection closed */
+    s->guard = NULL;
 }

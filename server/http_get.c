@@ -40,6 +40,7 @@ static enum MHD_Result metrics(struct request *rq, struct MHD_Connection *conn, 
         .requests_in_flight = atomic_load(&s->in_flight),
         .parameterize_in_flight = atomic_load(&s->solves_in_flight),
         .draining = atomic_load(&s->draining) ? 1 : 0,
+        .connections = s->guard ? srv_guard_connections(s->guard) : 0,
     };
     srv_metrics_render(s->metrics, &g, b);
     return srv_send_buffer(rq, conn, 200, "text/plain; version=0.0.4; charset=utf-8", b, NULL, 0,

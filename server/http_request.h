@@ -73,6 +73,13 @@ enum MHD_Result srv_send_problem(struct request *rq, struct MHD_Connection *conn
     ;
 int srv_retry_after_seconds(struct srv_server *s);
 
+/* http_framing.c: the request line and headers, before routing (framing
+ * that could smuggle a request, URL escapes, size limits). True when the
+ * request may go on; otherwise a problem document is queued with
+ * Connection: close and *ret is what the access handler returns. */
+bool srv_framing_check(struct request *rq, struct MHD_Connection *conn, const char *version,
+                       enum MHD_Result *ret);
+
 /* http_get.c: the GET routes. */
 enum MHD_Result srv_get_route(struct request *rq, struct MHD_Connection *conn);
 

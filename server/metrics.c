@@ -46,12 +46,20 @@ static const char *const event_names[SRV_EV_COUNT] = {
     "anisoparam_jobs_dropped_total",
     "anisoparam_jobs_timed_out_total",
     "anisoparam_jobs_discarded_total",
+    "anisoparam_connections_header_timeout_total",
+    "anisoparam_connections_body_too_slow_total",
+    "anisoparam_connections_refused_max_total",
+    "anisoparam_connections_refused_per_ip_total",
 };
 static const char *const event_help[SRV_EV_COUNT] = {
     "Requests answered 503 because the job queue was full.",
     "Jobs dropped because their client disconnected before they started.",
     "Jobs answered 504 after --job-timeout.",
     "Solves that finished after their request had already been answered.",
+    "Connections closed because a request header was not complete within --header-timeout.",
+    "Connections closed because a request body arrived slower than --body-min-rate.",
+    "Connections refused because --max-connections were open.",
+    "Connections refused because --max-connections-per-ip were open from the address.",
 };
 
 struct srv_metrics *srv_metrics_create(void)
@@ -162,6 +170,7 @@ void srv_metrics_render(struct srv_metrics *m, const struct srv_gauges *g, struc
           "POST /v1/parameterize requests received and not yet completed.",
           g->parameterize_in_flight);
     gauge(out, "anisoparam_draining", "1 while shutting down.", g->draining);
+    gauge(out, "anisoparam_connections_open", "Open client connections.", g->connections);
     pthread_mutex_lock(&m->mu);
     struct histogram solve = m->solve, mesh = m->mesh;
     pthread_mutex_unlock(&m->mu);

@@ -14,6 +14,10 @@ enum srv_event {
     SRV_EV_JOB_DROPPED,        /* client gone before its job started */
     SRV_EV_JOB_TIMED_OUT,      /* 504 */
     SRV_EV_JOB_DISCARDED,      /* finished after its answer was already sent */
+    SRV_EV_HEADER_TIMEOUT,     /* closed: header not complete by --header-timeout */
+    SRV_EV_BODY_TOO_SLOW,      /* closed: body slower than --body-min-rate */
+    SRV_EV_MAX_CONNECTIONS,    /* refused: --max-connections open */
+    SRV_EV_MAX_PER_IP,         /* refused: --max-connections-per-ip open from its address */
     SRV_EV_COUNT
 };
 
@@ -35,6 +39,7 @@ struct srv_gauges {
     int requests_in_flight;
     int parameterize_in_flight;
     int draining;
+    int connections; /* open TCP connections */
 };
 void srv_metrics_render(struct srv_metrics *m, const struct srv_gauges *g, struct api_buf *out);
 
