@@ -11,6 +11,7 @@
 #include <math.h>
 #include <netinet/in.h>
 #include <stdarg.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -173,11 +174,35 @@ static void request_completed(void *cls, struct MHD_Connection *conn, void **con
     atomic_fetch_sub(&s->in_flight, 1);
 }
 
-/* libmicrohttpd's own messages, as event lines in the --log-format. */
+/* libmicrohttpd's own messages, as event lines in the --log-format, at most
+ * MHD_LOG_PER_SECOND a second: it writes one per refused request, and a
+ * hostile client must not flood the log. */
+#define MHD_LOG_PER_SECOND 5
+
+static bool mhd_log_throttled(void)
+{
+    static atomic_long window = 0, lines = 0, dropped = 0;
+    long now = (long)srv_now(), w = atomic_load(&window);
+    if (w != now && atomic_compare_exchange_strong(&window, &w, now)) {
+        atomic_store(&lines, 0);
+        long n = atomic_exchange(&dropped, 0);
+        char msg[96];
+        snprintf(msg, sizeof msg, "%ld libmicrohttpd messages left out in the last second(s)", n);
+        if (n > 0)
+            srv_log_event(msg);
+    }
+    if (atomic_fetch_add(&lines, 1) < MHD_LOG_PER_SECOND)
+        return false;
+    atomic_fetch_add(&dropped, 1);
+    return true;
+}
+
 static void mhd_log(void *cls, const char *fmt, va_list ap)
 {
     char msg[512];
     (void)cls;
+    if (mhd_log_throttled())
+        return;
     vsnprintf(msg, sizeof msg, fmt, ap);
     size_t n = strlen(msg);
     while (n > 0 && (msg[n - 1] == '\n' || msg[n - 1] == '\r'))

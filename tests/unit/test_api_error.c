@@ -79,6 +79,10 @@ static void test_api_codes(void)
         {API_CODE_FILE_UNWRITABLE, 500, "file_unwritable"},
         {API_CODE_MALFORMED_PLY, 400, "malformed_ply"},
         {API_CODE_MALFORMED_ENCODING, 400, "malformed_encoding"},
+        {API_CODE_MALFORMED_REQUEST, 400, "malformed_request"},
+        {API_CODE_URI_TOO_LONG, 414, "uri_too_long"},
+        {API_CODE_HEADERS_TOO_LARGE, 431, "headers_too_large"},
+        {API_CODE_HTTP_VERSION, 505, "http_version_not_supported"},
     };
     for (size_t i = 0; i < sizeof t / sizeof t[0]; i++) {
         struct api_error e;

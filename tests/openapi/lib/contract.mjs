@@ -18,10 +18,12 @@ const COMPONENT_SCHEMA = "#/components/schemas/";
 // are described once under components.responses (OpenAPI has no place for
 // "any other path").
 const UNLISTED = {
+  400: "BadRequest",
   404: "NotFound",
   405: "MethodNotAllowed",
   414: "UriTooLong",
   431: "HeaderFieldsTooLarge",
+  505: "HttpVersionNotSupported",
 };
 
 const clone = (x) => JSON.parse(JSON.stringify(x));
@@ -133,7 +135,7 @@ export class Contract {
       if (!r) return { error: `status ${status} is not documented for ${method} ${pathname}` };
       return { where: `${method} ${pathname} ${status}`, response: this.resolve(r), op, pathname };
     }
-    const expected = item ? [405, 414, 431] : [404, 414, 431];
+    const expected = item ? [400, 405, 414, 431, 505] : [400, 404, 414, 431, 505];
     if (!expected.includes(status))
       return { error: `${method} ${pathname} is not in the document: expected ${expected.join("/")}, got ${status}` };
     const name = UNLISTED[status];
