@@ -30,7 +30,7 @@ struct srv_config {
     size_t body_min_rate;       /* bytes/s a body must keep after its grace; 0 = off */
     int max_connections;        /* open connections in all */
     int max_connections_per_ip; /* open connections from one address; 0 = no limit */
-    int log_format;      /* enum srv_log_format */
+    int log_format;             /* enum srv_log_format */
 };
 
 enum srv_config_result { SRV_CONFIG_OK = 0, SRV_CONFIG_HELP, SRV_CONFIG_ERROR };

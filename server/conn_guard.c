@@ -213,7 +213,8 @@ static bool track_add(struct srv_guard *g, struct track *t, const unsigned char 
 
 static void started(struct srv_guard *g, struct MHD_Connection *conn, void **socket_context)
 {
-    const union MHD_ConnectionInfo *fd = MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
+    const union MHD_ConnectionInfo *fd =
+        MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CONNECTION_FD);
     const union MHD_ConnectionInfo *ad =
         MHD_get_connection_info(conn, MHD_CONNECTION_INFO_CLIENT_ADDRESS);
     struct track *t = calloc(1, sizeof *t);

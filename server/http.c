@@ -260,8 +260,8 @@ bool srv_http_start(struct srv_server *s, char *url, size_t urllen, char *err, s
         MHD_OPTION_EXTERNAL_LOGGER, mhd_log, NULL, MHD_OPTION_SOCK_ADDR, sa,
         MHD_OPTION_THREAD_POOL_SIZE, (unsigned)s->cfg.http_threads, MHD_OPTION_NOTIFY_COMPLETED,
         request_completed, s, MHD_OPTION_NOTIFY_CONNECTION, srv_guard_notify, s->guard,
-        MHD_OPTION_URI_LOG_CALLBACK, srv_guard_uri, s->guard, MHD_OPTION_CONNECTION_LIMIT,
-        backstop, MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)ceil(s->cfg.idle_timeout),
+        MHD_OPTION_URI_LOG_CALLBACK, srv_guard_uri, s->guard, MHD_OPTION_CONNECTION_LIMIT, backstop,
+        MHD_OPTION_CONNECTION_TIMEOUT, (unsigned)ceil(s->cfg.idle_timeout),
         MHD_OPTION_CONNECTION_MEMORY_LIMIT, SRV_CONNECTION_MEMORY, MHD_OPTION_LISTEN_BACKLOG_SIZE,
         (unsigned)1024, MHD_OPTION_END);
     if (!s->mhd) {

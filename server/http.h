@@ -22,7 +22,7 @@ struct srv_server {
     struct srv_metrics *metrics;
     struct srv_jobs *jobs;
     struct MHD_Daemon *mhd;
-    struct srv_guard *guard; /* connection caps and deadlines (conn_guard.h) */
+    struct srv_guard *guard;     /* connection caps and deadlines (conn_guard.h) */
     bool quiesced;               /* MHD_quiesce_daemon done, listen socket closed */
     atomic_int in_flight;        /* requests received and not yet completed */
     atomic_int solves_in_flight; /* of which POST /v1/parameterize */

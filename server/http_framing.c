@@ -106,8 +106,7 @@ static bool headers_ok(const struct census *c, const char *version, struct api_e
                         c->length);
     if (c->transfer_encoding > 1 || (c->coding && !is_chunked(c->coding)))
         return api_fail(err, API_CODE_MALFORMED_REQUEST,
-                        "Transfer-Encoding '%.64s' is not supported: only one, chunked",
-                        c->coding);
+                        "Transfer-Encoding '%.64s' is not supported: only one, chunked", c->coding);
     return true;
 }
 
@@ -125,7 +124,7 @@ bool srv_framing_check(struct request *rq, struct MHD_Connection *conn, const ch
     api_buf_init(&body);
     api_error_problem_json(&err, rq->path, &body);
     /* Connection: close: what follows this request cannot be trusted. */
-    *ret = srv_send_buffer(rq, conn, api_error_http_status(&err), api_ctype_problem, &body, NULL,
-                           0, true);
+    *ret = srv_send_buffer(rq, conn, api_error_http_status(&err), api_ctype_problem, &body, NULL, 0,
+                           true);
     return false;
 }

@@ -123,8 +123,7 @@ enum MHD_Result MHD_queue_response(struct MHD_Connection *conn, unsigned int sta
     struct api_buf b;
     api_buf_init(&b);
     api_error_problem_json(&err, NULL, &b);
-    struct MHD_Response *p =
-        b.failed ? NULL : real_create(b.len, b.data, MHD_RESPMEM_MUST_FREE);
+    struct MHD_Response *p = b.failed ? NULL : real_create(b.len, b.data, MHD_RESPMEM_MUST_FREE);
     if (!p) {
         api_buf_free(&b);
         return real_queue(conn, status, r);
