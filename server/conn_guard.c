@@ -318,6 +318,19 @@ static bool is_hex(char c)
     return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F');
 }
 
+static int hex_value(char c)
+{
+    return c <= '9' ? c - '0' : (c | 0x20) - 'a' + 10;
+}
+
+/* The two hex digits at h decode to NUL, or (in the path) to any control
+ * byte: a path with one can only be a probe, and NUL would end it early. */
+static bool control_escape(const char *h, bool in_query)
+{
+    int v = hex_value(h[0]) * 16 + hex_value(h[1]);
+    return v == 0 || (!in_query && (v < 0x20 || v == 0x7f));
+}
+
 /* libmicrohttpd hands the URL over before it splits the query in place
  * (connection.c, parse_initial_message_line): the text is the connection's
  * own writable buffer. Ending the query after SRV_MAX_QUERY_ARGS arguments
@@ -338,13 +351,14 @@ void *srv_guard_uri(void *cls, const char *uri, struct MHD_Connection *conn)
         n->query_args = 1;
     for (const char *p = uri; *p; p++) {
         unsigned char c = (unsigned char)*p;
+        bool in_query = q && p > q;
         if (c < 0x20 || c == 0x7f)
             n->nul = true;
         if (c == '%' && !(is_hex(p[1]) && is_hex(p[2])))
             n->bad_escape = true;
-        else if (c == '%' && p[1] == '0' && p[2] == '0')
+        else if (c == '%' && control_escape(p + 1, in_query))
             n->nul = true;
-        if (q && p > q && c == '&' && ++n->query_args == SRV_MAX_QUERY_ARGS + 1)
+        if (in_query && c == '&' && ++n->query_args == SRV_MAX_QUERY_ARGS + 1)
             cut = (char *)p;
     }
     n->length = strlen(uri);

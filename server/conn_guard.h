@@ -41,7 +41,7 @@ struct srv_uri_note {
     size_t length;   /* bytes of the URL, query included */
     int query_args;  /* arguments in the query, as sent */
     bool bad_escape; /* a '%' not followed by two hex digits */
-    bool nul;        /* %00, or a control byte */
+    bool nul;        /* %00 or a control byte; in the path, an escaped control byte */
 };
 
 struct srv_guard;

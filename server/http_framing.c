@@ -72,7 +72,7 @@ static bool url_ok(struct MHD_Connection *conn, struct api_error *err)
         return true;
     if (n->nul)
         return api_fail(err, API_CODE_MALFORMED_REQUEST,
-                        "the URL has an escape (%%00) or a byte that is a control character");
+                        "the URL has %%00, a control byte, or an escaped control byte in its path");
     if (n->bad_escape)
         return api_fail(err, API_CODE_MALFORMED_REQUEST,
                         "the URL has a '%%' that is not followed by two hex digits");
