@@ -25,7 +25,12 @@
 #define SWEEP_MS 100
 #define NBUCKETS 1024
 
-enum track_state { T_HEADER, T_BODY, T_BUSY };
+/* T_IDLE: a keep-alive connection after an answer, until the next request
+ * line is in. libmicrohttpd closes it after --idle-timeout without a byte;
+ * the guard after --idle-timeout + --header-timeout whatever the bytes (a
+ * request line trickled), so an idle close stays libmicrohttpd's and the
+ * guard's is always a trickle. */
+enum track_state { T_HEADER, T_BODY, T_BUSY, T_IDLE };
 
 /* Open connections from one address. */
 struct ip_count {
@@ -41,7 +46,7 @@ struct track {
     struct ip_count *ip;
     int fd;
     enum track_state state;
-    double since; /* T_HEADER: the clock's start; T_BODY: the header's end */
+    double since; /* when the state began (the clock of its deadline) */
     unsigned long long body_bytes;
     bool closing; /* shut down by the guard */
     struct srv_uri_note note;
@@ -65,7 +70,7 @@ struct srv_guard {
     pthread_t sweeper;
     bool stop;
     struct srv_metrics *metrics;
-    double header_timeout, body_rate;
+    double header_timeout, idle_timeout, body_rate;
     int max_connections, max_per_ip;
     struct track *head;
     int connections;
@@ -289,7 +294,7 @@ void srv_guard_body_done(struct MHD_Connection *conn)
 
 void srv_guard_request_done(struct MHD_Connection *conn)
 {
-    set_state(conn, T_HEADER);
+    set_state(conn, T_IDLE);
 }
 
 void srv_guard_body_bytes(struct MHD_Connection *conn, size_t n)
@@ -343,6 +348,12 @@ void *srv_guard_uri(void *cls, const char *uri, struct MHD_Connection *conn)
     (void)cls;
     if (!t || !uri)
         return NULL;
+    pthread_mutex_lock(&t->g->mu);
+    if (t->state == T_IDLE) { /* the next request: its header's clock starts */
+        t->state = T_HEADER;
+        t->since = srv_now();
+    }
+    pthread_mutex_unlock(&t->g->mu);
     struct srv_uri_note *n = &t->note;
     memset(n, 0, sizeof *n);
     char *cut = NULL;
@@ -382,6 +393,8 @@ static int missed(const struct srv_guard *g, const struct track *t, double now)
     if (t->closing)
         return -1;
     if (t->state == T_HEADER && now > t->since + g->header_timeout)
+        return L_HEADER;
+    if (t->state == T_IDLE && now > t->since + g->idle_timeout + g->header_timeout)
         return L_HEADER;
     if (t->state == T_BODY && g->body_rate > 0 &&
         now > t->since + g->header_timeout + (double)t->body_bytes / g->body_rate)
@@ -430,6 +443,7 @@ struct srv_guard *srv_guard_create(const struct srv_config *cfg, struct srv_metr
         return NULL;
     g->metrics = m;
     g->header_timeout = cfg->header_timeout;
+    g->idle_timeout = cfg->idle_timeout;
     g->body_rate = (double)cfg->body_min_rate;
     g->max_connections = cfg->max_connections;
     g->max_per_ip = cfg->max_connections_per_ip;

@@ -7,7 +7,10 @@
  * guard tracks every connection from libmicrohttpd's connection callbacks
  * and a sweeper thread closes (shutdown(2)) those that miss a deadline:
  * - a request header must be complete within --header-timeout of the
- *   connection's start, or of the end of the previous answer (keep-alive);
+ *   connection's start; on a kept-alive connection, within --header-timeout
+ *   of its request line, which must come within --idle-timeout +
+ *   --header-timeout of the previous answer (libmicrohttpd's idle timeout
+ *   restarts on every byte of it);
  * - a body must then arrive at --body-min-rate on average after a grace of
  *   --header-timeout: by t_headers + timeout + bytes / rate.
  * A connection whose body is in (a job running, an answer going out) has no
@@ -62,7 +65,7 @@ void *srv_guard_uri(void *cls, const char *uri, struct MHD_Connection *conn);
 /* A request's life, from the access handler: its header is in (the body
  * clock starts); n more body bytes arrived; the body is complete or will
  * not be read (no deadline until the request completes); the request
- * completed (the next header's clock starts). */
+ * completed (the connection waits for its next request line). */
 void srv_guard_headers_in(struct MHD_Connection *conn);
 void srv_guard_body_bytes(struct MHD_Connection *conn, size_t n);
 void srv_guard_body_done(struct MHD_Connection *conn);

@@ -6,8 +6,8 @@
  * bytes trickle, and the caps --max-connections-per-ip and --max-connections
  * refuse the excess, each counted in /metrics and logged at most once a
  * second; meanwhile a request from another address is answered; a body
- * slower than --body-min-rate is closed, one at the rate is answered; on a
- * keep-alive connection the next header's clock starts after the answer.
+ * slower than --body-min-rate is closed, one at the rate is answered; a
+ * kept-alive connection trickling its next request line is closed too.
  * The latencies and lifetimes are printed as figures, never asserted
  * against a tight bound.
  */
@@ -386,33 +386,37 @@ static void test_max_connections(void)
     CHECK(http_daemon_stop(&d, 0, 10) == 0, "exit status");
 }
 
-static void test_keepalive_header_clock(void)
+static void test_keepalive_trickle(void)
 {
     struct http_daemon d;
-    const char *args[] = {"--header-timeout", "1", "--workers", "1", NULL};
+    const char *args[] = {"--header-timeout", "1", "--idle-timeout", "2", "--workers", "1", NULL};
     CHECK(http_daemon_start(&d, args), "start");
     const char req[] = "GET /livez HTTP/1.1\r\nHost: x\r\n\r\n";
     char out[4096];
     int fd = connect_from("127.0.0.5", d.port);
     CHECK(fd >= 0, "connect");
-    /* Two requests on one connection, the second 0.6 s after the first
-     * answer (1.2 s after the connection opened: past a deadline counted
-     * from the start). */
+    /* Two requests on one connection, the second 1.5 s after it opened (past
+     * a header deadline counted from the start): keep-alive works. */
     CHECK(http_raw_send(fd, req, sizeof req - 1) && http_raw_read(fd, out, sizeof out, 5) > 0 &&
               http_raw_status(out) == 200,
           "first: %.60s", out);
-    http_sleep_ms(600);
+    http_sleep_ms(1500);
     CHECK(http_raw_send(fd, req, sizeof req - 1) && http_raw_read(fd, out, sizeof out, 5) > 0 &&
               http_raw_status(out) == 200,
           "second on the same connection: %.60s", out);
+    /* Then a request line trickled a byte every 0.3 s: libmicrohttpd's idle
+     * timeout restarts on each; the guard closes it by idle + header (3 s). */
     struct trickler t = {.fd = fd, .opened = http_now()};
-    trickle(&t, 1, "", 1 + 2 * SLACK, 0.5);
-    printf("# an idle keep-alive connection was closed %.2f s after its last answer\n",
+    trickle(&t, 1, "G", 3 + 2 * SLACK, 0.3);
+    printf("# a request line trickled after an answer was closed %.2f s after the answer "
+           "(deadline 2 + 1 s)\n",
            t.closed ? t.closed - t.opened : -1);
-    CHECK(t.closed && t.closed - t.opened <= 1 + SLACK, "idle after an answer: %s",
-          t.closed ? "closed late" : "never closed");
+    CHECK(t.closed && !t.answered && t.closed - t.opened <= 3 + SLACK, "%s after %.2f s",
+          t.closed ? "closed" : "open", http_now() - t.opened);
     if (t.fd >= 0)
         close(t.fd);
+    CHECK(metric(&d, "anisoparam_connections_header_timeout_total") == 1, "header timeouts: %ld",
+          metric(&d, "anisoparam_connections_header_timeout_total"));
     CHECK(http_daemon_stop(&d, 0, 10) == 0, "exit status");
 }
 
@@ -421,7 +425,7 @@ static const struct test_case cases[] = {
      test_trickling_headers},
     {"a body under --body-min-rate is closed; one over it is answered", test_slow_body},
     {"--max-connections refuses past the cap until the deadline frees it", test_max_connections},
-    {"keep-alive: the next header's clock starts at the answer", test_keepalive_header_clock},
+    {"keep-alive works, and a trickled next request line is closed", test_keepalive_trickle},
 };
 
 int main(int argc, char **argv)
