@@ -122,8 +122,10 @@ static enum MHD_Result access_handler(void *cls, struct MHD_Connection *conn, co
     switch (rq->phase) {
     case PH_GET:
         if (*upload_data_size) {
-            *upload_data_size = 0; /* a body on a GET is ignored */
-            return MHD_YES;
+            /* A body on a GET is ignored, up to --max-body: then closed. */
+            rq->received += *upload_data_size;
+            *upload_data_size = 0;
+            return rq->received > s->cfg.max_body ? MHD_NO : MHD_YES;
         }
         return srv_get_route(rq, conn);
     case PH_BODY:
@@ -132,7 +134,8 @@ static enum MHD_Result access_handler(void *cls, struct MHD_Connection *conn, co
             *upload_data_size = 0;
             /* A chunked body past --max-body is read on (to answer 413 at
              * its end) only so far: a chunk size of 2^64-1 never ends. */
-            if (rq->too_large && rq->received - s->cfg.max_body > DISCARD_MAX)
+            if (rq->too_large && rq->received > s->cfg.max_body &&
+                rq->received - s->cfg.max_body > DISCARD_MAX)
                 return MHD_NO;
             return MHD_YES;
         }

@@ -302,6 +302,15 @@ static void test_endless_chunk(void)
     CHECK(!all && a.closed, "64 MiB of one chunk: %s", all ? "all sent" : "open");
     free(a.text);
     close(fd);
+    /* A GET's body is ignored, up to --max-body. */
+    k = sprintf(fast, "GET /livez HTTP/1.1\r\nHost: x\r\nContent-Length: %zu\r\n\r\n", n);
+    memset(fast + k, '#', n - (size_t)k);
+    fd = http_raw_connect(D.port);
+    all = http_raw_send(fd, fast, n);
+    read_to_end(fd, &a, 5);
+    CHECK(!all && a.closed, "a GET with a 64 MiB body: %s", all ? "all sent" : "open");
+    free(a.text);
+    close(fd);
     free(fast);
 }
 
