@@ -59,6 +59,9 @@ struct MHD_Response *MHD_create_response_from_buffer(size_t size, void *buffer,
 {
     pthread_once(&resolved, resolve);
     struct MHD_Response *r = real_create(size, buffer, mode);
+    /* Any other response forgets the note: it can never name a response
+     * that was freed and whose address came back. */
+    page_response = NULL;
     if (r && mode == MHD_RESPMEM_PERSISTENT && buffer && size >= strlen(PAGE_PREFIX) &&
         !memcmp(buffer, PAGE_PREFIX, strlen(PAGE_PREFIX))) {
         page_response = r;
