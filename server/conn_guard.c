@@ -76,8 +76,9 @@ struct srv_guard {
     int connections;
     struct ip_count *buckets[NBUCKETS];
     struct {
-        double last;         /* when the last line of this kind was written */
-        unsigned long count; /* events since */
+        double last;                    /* when the last line of this kind was written */
+        unsigned long count;            /* events since */
+        char who[INET6_ADDRSTRLEN + 8]; /* the latest one's address */
     } throttle[L_COUNT];
 };
 
@@ -146,20 +147,26 @@ static void ip_release(struct srv_guard *g, struct ip_count *e)
 /* ------------------------------------------------------------------ */
 /* limits: counted, and logged at most once a second per kind */
 
+/* Writes kind k's line if it has events and its last line is a second old.
+ * The sweeper calls it too, so the events after a line are reported. */
+static void flush_line(struct srv_guard *g, enum limit_kind k, double now)
+{
+    if (!g->throttle[k].count || now - g->throttle[k].last < 1.0)
+        return;
+    char msg[256];
+    snprintf(msg, sizeof msg, "%s (%lu since the last such line; latest from %s)", limits[k].what,
+             g->throttle[k].count, g->throttle[k].who);
+    srv_log_event(msg);
+    g->throttle[k].last = now;
+    g->throttle[k].count = 0;
+}
+
 static void hit(struct srv_guard *g, enum limit_kind k, const unsigned char *a, int len)
 {
     srv_metrics_event(g->metrics, limits[k].ev);
     g->throttle[k].count++;
-    double now = srv_now();
-    if (now - g->throttle[k].last < 1.0)
-        return;
-    char who[INET6_ADDRSTRLEN + 8], msg[256];
-    addr_text(a, len, who, sizeof who);
-    snprintf(msg, sizeof msg, "%s (%lu since the last such line; latest from %s)", limits[k].what,
-             g->throttle[k].count, who);
-    srv_log_event(msg);
-    g->throttle[k].last = now;
-    g->throttle[k].count = 0;
+    addr_text(a, len, g->throttle[k].who, sizeof g->throttle[k].who);
+    flush_line(g, k, srv_now());
 }
 
 /* Which cap a new connection from ip (NULL: none yet) would pass, or -1. */
@@ -415,6 +422,8 @@ static void sweep(struct srv_guard *g)
         t->closing = true;
         hit(g, (enum limit_kind)k, t->ip ? t->ip->addr : NULL, t->ip ? t->ip->len : 0);
     }
+    for (int k = 0; k < L_COUNT; k++)
+        flush_line(g, (enum limit_kind)k, now);
 }
 
 static void *sweeper_main(void *arg)

@@ -81,11 +81,17 @@ static long metric(const struct http_daemon *d, const char *name)
     return v;
 }
 
-static int count_lines(const char *log, const char *needle)
+/* The lines of the log with needle; *events: the sum of their "(N since"
+ * counts. */
+static int count_lines(const char *log, const char *needle, long *events)
 {
     int n = 0;
-    for (const char *p = log; (p = strstr(p, needle)); p++)
+    *events = 0;
+    for (const char *p = log; (p = strstr(p, needle)); p++) {
+        const char *c = strstr(p, " (");
+        *events += c ? atol(c + 2) : 0;
         n++;
+    }
     return n;
 }
 
@@ -285,8 +291,12 @@ static void test_trickling_headers(void)
           "header timeouts: %ld, %d held",
           metric(&d, "anisoparam_connections_header_timeout_total"), lived);
     char *log = http_daemon_log(&d);
-    int refusal_lines = count_lines(log, "refused: --max-connections-per-ip");
-    int timeout_lines = count_lines(log, "request header not complete");
+    long refusals, timeouts;
+    int refusal_lines = count_lines(log, "refused: --max-connections-per-ip", &refusals);
+    int timeout_lines = count_lines(log, "request header not complete", &timeouts);
+    /* The refusals were seconds ago: every one is in a line by now. */
+    CHECK(refusals == scale.from_one - scale.per_ip, "the log's lines count %ld refusals",
+          refusals);
     CHECK(refusal_lines >= 1 && refusal_lines <= elapsed + 2, "%d refusal lines in %.1f s",
           refusal_lines, elapsed);
     CHECK(timeout_lines >= 1 && timeout_lines <= elapsed + 2, "%d timeout lines in %.1f s",
