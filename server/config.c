@@ -38,8 +38,8 @@ static long online_cpus(void)
 }
 
 /* As many connections as file descriptors allow: the hard RLIMIT_NOFILE
- * (main raises the soft limit to it), less a margin for the daemon's own
- * descriptors (listen socket, pipes, libraries). */
+ * (srv_http_start raises the soft limit to it), less a margin for the
+ * daemon's own descriptors (listen socket, pipes, libraries). */
 static long fd_limit_connections(void)
 {
     struct rlimit rl;

@@ -268,10 +268,10 @@ bool srv_http_start(struct srv_server *s, char *url, size_t urllen, char *err, s
         MHD_OPTION_CONNECTION_MEMORY_LIMIT, SRV_CONNECTION_MEMORY, MHD_OPTION_LISTEN_BACKLOG_SIZE,
         (unsigned)1024, MHD_OPTION_END);
     if (!s->mhd) {
-        srv_guard_free(s->guard);
-        s->guard = NULL;
         snprintf(err, errlen, "cannot listen on %s port %d: %s", s->cfg.bind, s->cfg.port,
                  strerror(errno));
+        srv_guard_free(s->guard);
+        s->guard = NULL;
         return false;
     }
     const union MHD_DaemonInfo *di = MHD_get_daemon_info(s->mhd, MHD_DAEMON_INFO_BIND_PORT);
