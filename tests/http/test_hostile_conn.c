@@ -7,7 +7,8 @@
  * refuse the excess, each counted in /metrics and logged at most once a
  * second; meanwhile a request from another address is answered; a body
  * slower than --body-min-rate is closed, one at the rate is answered; a
- * kept-alive connection trickling its next request line is closed too.
+ * kept-alive connection trickling its next request line is closed too; the
+ * soft file-descriptor limit is raised and sets --max-connections.
  * The latencies and lifetimes are printed as figures, never asserted
  * against a tight bound.
  */
@@ -20,6 +21,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -430,12 +432,45 @@ static void test_keepalive_trickle(void)
     CHECK(http_daemon_stop(&d, 0, 10) == 0, "exit status");
 }
 
+static void test_fd_limit_default(void)
+{
+    /* The test's own soft limit lowered: the daemon raises it to the hard
+     * limit and takes its default --max-connections from that. */
+    struct rlimit rl, low;
+    getrlimit(RLIMIT_NOFILE, &rl);
+    low = rl;
+    low.rlim_cur = rl.rlim_max > 512 ? 512 : rl.rlim_max;
+    setrlimit(RLIMIT_NOFILE, &low);
+    struct http_daemon d;
+    bool started = http_daemon_start(&d, NULL);
+    setrlimit(RLIMIT_NOFILE, &rl);
+    CHECK(started, "start");
+    char path[64], line[256], want[96];
+    snprintf(path, sizeof path, "/proc/%d/limits", (int)d.pid);
+    FILE *f = fopen(path, "r");
+    unsigned long long soft = 0, hard = 0;
+    while (f && fgets(line, sizeof line, f))
+        if (!strncmp(line, "Max open files", 14))
+            sscanf(line + 14, "%llu %llu", &soft, &hard);
+    if (f)
+        fclose(f);
+    CHECK(hard > 0 && soft == hard, "the daemon's soft limit %llu, hard %llu", soft, hard);
+    unsigned long long expect = hard > (1ull << 20) ? 1ull << 20 : hard;
+    snprintf(want, sizeof want, "at most %llu connections, 32 per address", expect - 128);
+    char *log = http_daemon_log(&d);
+    CHECK(strstr(log, want) != NULL, "no '%s' in the log", want);
+    free(log);
+    CHECK(http_daemon_stop(&d, 0, 10) == 0, "exit status");
+}
+
 static const struct test_case cases[] = {
     {"trickling headers: caps refuse, the deadline closes, others are answered",
      test_trickling_headers},
     {"a body under --body-min-rate is closed; one over it is answered", test_slow_body},
     {"--max-connections refuses past the cap until the deadline frees it", test_max_connections},
     {"keep-alive works, and a trickled next request line is closed", test_keepalive_trickle},
+    {"the soft fd limit is raised; --max-connections defaults to it less 128",
+     test_fd_limit_default},
 };
 
 int main(int argc, char **argv)
