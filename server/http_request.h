@@ -4,8 +4,8 @@
  *
  * A request's state lives behind libmicrohttpd's per-request pointer and is
  * freed in one place, request_completed() in http.c. The access handler is
- * called (1) once the headers are in: route, method, negotiation and size
- * checks, each refusing at once (a response queued here makes libmicrohttpd
+ * called (1) once the headers are in: framing (http_framing.c), route,
+ * method, negotiation and size checks, each refusing at once (a response queued here makes libmicrohttpd
  * skip the body and close, so 413 goes out before the upload); (2) for each
  * piece of the body: appended to one buffer, or decoded by the multipart
  * post processor; (3) at the end of the body: the job is queued and the
