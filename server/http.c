@@ -21,6 +21,7 @@
 #include "platform/fd_limit.h"
 #include "server/http_request.h"
 #include "server/log.h"
+#include "server/mhd_errors.h"
 #include "server/routes.h"
 
 /* Bytes of a chunked body read past --max-body before the connection is
@@ -250,6 +251,7 @@ bool srv_http_start(struct srv_server *s, char *url, size_t urllen, char *err, s
              s->cfg.max_connections, s->cfg.max_connections_per_ip, fds, s->cfg.header_timeout,
              s->cfg.body_min_rate);
     srv_log_event(msg);
+    srv_mhd_errors_count_in(s->metrics);
     s->guard = srv_guard_create(&s->cfg, s->metrics);
     if (!s->guard) {
         snprintf(err, errlen, "cannot start the connection guard");
@@ -301,4 +303,5 @@ void srv_http_stop(struct srv_server *s)
     s->mhd = NULL;
     srv_guard_free(s->guard); /* after every connection closed */
     s->guard = NULL;
+    srv_mhd_errors_count_in(NULL);
 }

@@ -30,12 +30,15 @@
 #include "api/buf.h"
 #include "api/error.h"
 #include "api/output.h"
+#include "server/mhd_errors.h"
+#include "server/routes.h"
 
 #define PAGE_PREFIX "<html><head><title>"
 
 typedef struct MHD_Response *(*create_fn)(size_t, void *, enum MHD_ResponseMemoryMode);
 typedef enum MHD_Result (*queue_fn)(struct MHD_Connection *, unsigned int, struct MHD_Response *);
 
+static struct srv_metrics *counted_in;
 static create_fn real_create;
 static queue_fn real_queue;
 static pthread_once_t resolved = PTHREAD_ONCE_INIT;
@@ -44,6 +47,11 @@ static pthread_once_t resolved = PTHREAD_ONCE_INIT;
 static _Thread_local struct MHD_Response *page_response;
 static _Thread_local const char *page;
 static _Thread_local size_t page_len;
+
+void srv_mhd_errors_count_in(struct srv_metrics *m)
+{
+    counted_in = m;
+}
 
 static void resolve(void)
 {
@@ -114,6 +122,8 @@ enum MHD_Result MHD_queue_response(struct MHD_Connection *conn, unsigned int sta
     if (!r || r != page_response)
         return real_queue(conn, status, r);
     page_response = NULL;
+    if (counted_in)
+        srv_metrics_request(counted_in, SRV_ROUTE_OTHER, (int)status);
     if (memmem(page, page_len, "Content-Length", 14))
         return MHD_NO; /* see the top of the file: close */
     struct api_error err;

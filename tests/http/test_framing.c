@@ -264,6 +264,10 @@ static void test_libmicrohttpd_own(void)
            "malformed_request", "a chunk size that is not hex");
     expect(POST_HEAD "Transfer-Encoding: chunked\r\n\r\n1ffffffffffffffff\r\nabc", 413,
            "body_too_large", "a chunk size past 64 bits");
+    struct http_resp r;
+    const char *want = "anisoparam_http_requests_total{route=\"other\",status=\"505\"} 2\n";
+    CHECK(http_get(&D, "/metrics", &r) == 200 && strstr(r.body, want), "counted: no '%s'", want);
+    http_resp_free(&r);
 }
 
 static void test_content_length_garbage_closes(void)
