@@ -38,6 +38,13 @@ enum ap_status ap_plan_create(const struct ap_mesh *m, const struct ap_options *
  * (AP_EDIRECTIONS naming the face, AP_ENOMEM) the plan keeps its old field. */
 enum ap_status ap_plan_set_field(struct ap_plan *p, const double *directions, struct ap_error *err);
 
+/* The field now in the plan is kept when the next ap_plan_set_field()
+ * replaces it (one field is kept; an earlier kept one is dropped): setting
+ * it again, by the same pointer with the same contents, swaps it back
+ * without recomputing, and keeps the one it replaces. A search that tries
+ * other fields and returns to the first uses it. */
+void ap_plan_keep_field(struct ap_plan *p);
+
 /* Computes the parameterization at beta (finite, >= 0; AP_EINVAL otherwise)
  * and fills *res exactly as ap_parameterize() does, except that res->ms
  * counts this run's stages only (validate is 0; the plan's own cost is in
@@ -51,9 +58,10 @@ enum ap_status ap_plan_run(struct ap_plan *p, double beta, struct ap_result *res
 void ap_plan_setup_ms(const struct ap_plan *p, double *validate, double *terms);
 
 /* Coarse runs (a search's steps, compared only with each other): the
- * iterative solver stops at AP_PLAN_COARSE_RTOL, enough to rank grids;
- * exact runs (the default) keep the UVs within about 1e-9 of a direct solve. */
-#define AP_PLAN_COARSE_RTOL 1e-7
+ * iterative solver stops at AP_PLAN_COARSE_RTOL, enough to rank grids, and
+ * the distortion figures are NaN (not measured); exact runs (the default)
+ * keep the UVs within about 1e-9 of a direct solve. */
+#define AP_PLAN_COARSE_RTOL 1e-5
 void ap_plan_set_coarse(struct ap_plan *p, bool coarse);
 
 void ap_plan_free(struct ap_plan *p); /* NULL-safe */
