@@ -4,8 +4,8 @@
  *
  * A request's state lives behind libmicrohttpd's per-request pointer and is
  * freed in one place, request_completed() in http.c. The access handler is
- * called (1) once the headers are in: route, method, negotiation and size
- * checks, each refusing at once (a response queued here makes libmicrohttpd
+ * called (1) once the headers are in: framing (http_framing.c), route,
+ * method, negotiation and size checks, each refusing at once (a response queued here makes libmicrohttpd
  * skip the body and close, so 413 goes out before the upload); (2) for each
  * piece of the body: appended to one buffer, or decoded by the multipart
  * post processor; (3) at the end of the body: the job is queued and the
@@ -72,6 +72,13 @@ enum MHD_Result srv_send_problem(struct request *rq, struct MHD_Connection *conn
 #endif
     ;
 int srv_retry_after_seconds(struct srv_server *s);
+
+/* http_framing.c: the request line and headers, before routing (framing
+ * that could smuggle a request, URL escapes, size limits). True when the
+ * request may go on; otherwise a problem document is queued with
+ * Connection: close and *ret is what the access handler returns. */
+bool srv_framing_check(struct request *rq, struct MHD_Connection *conn, const char *version,
+                       enum MHD_Result *ret);
 
 /* http_get.c: the GET routes. */
 enum MHD_Result srv_get_route(struct request *rq, struct MHD_Connection *conn);
