@@ -189,7 +189,7 @@ bool api_directions_read_sparse(const char *text, size_t len, int nf, double **o
         p++;
     if (p < end && *p == '[') {
         cJSON *root =
-            api_json_parse(text, len, API_CODE_MALFORMED_DIRECTIONS, "the direction field", err);
+            api_json_parse(text, len, NULL, API_CODE_MALFORMED_DIRECTIONS, "the direction field", err);
         if (!root)
             return false;
         bool ok = api_directions_sparse_from_cjson(root, "directions", nf, out, given, err);

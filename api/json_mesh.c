@@ -6,6 +6,7 @@
  * "mesh.faces[3][1] is not an integer". Ids are range-checked by the core.
  */
 #include "api/json.h"
+#include "api/json_cut.h"
 #include "api/mesh_build.h"
 #include "api/mesh_io.h"
 #include "api/text_scan.h"
@@ -89,40 +90,70 @@ static bool read_faces(const cJSON *jf, const char *field, struct api_mesh_build
     return ok;
 }
 
+/* The mesh of obj into b, which may hold arrays read already (their
+ * members in obj are then []); b is emptied either way. */
+static bool mesh_into(const cJSON *obj, const char *field, struct api_mesh_builder *b,
+                      struct api_mesh *out, struct api_error *err)
+{
+    bool ok = false;
+    const cJSON *jv = cJSON_GetObjectItemCaseSensitive(obj, "vertices");
+    const cJSON *jf = cJSON_GetObjectItemCaseSensitive(obj, "faces");
+    if (!cJSON_IsObject(obj)) {
+        api_fail(err, NOT_A_MESH, "%s is not an object with \"vertices\" and \"faces\"", field);
+    } else if (!cJSON_IsArray(jv) || !cJSON_IsArray(jf)) {
+        bool v = !cJSON_IsArray(jv);
+        api_fail(err, NOT_A_MESH, "%s.%s is %s, expected an array", field, v ? "vertices" : "faces",
+                 (v ? jv : jf) ? "not an array" : "missing");
+    } else {
+        ok = read_vertices(jv, field, b, err) && read_faces(jf, field, b, err);
+    }
+    if (!ok) {
+        api_builder_free(b);
+        return false;
+    }
+    api_builder_finish(b, out);
+    return true;
+}
+
 bool api_mesh_from_cjson(const struct cJSON *obj, const char *field, struct api_mesh *out,
                          struct api_error *err)
 {
-    if (!cJSON_IsObject(obj))
-        return api_fail(err, NOT_A_MESH, "%s is not an object with \"vertices\" and \"faces\"",
-                        field);
-    const cJSON *jv = cJSON_GetObjectItemCaseSensitive(obj, "vertices");
-    const cJSON *jf = cJSON_GetObjectItemCaseSensitive(obj, "faces");
-    if (!cJSON_IsArray(jv) || !cJSON_IsArray(jf)) {
-        bool v = !cJSON_IsArray(jv);
-        return api_fail(err, NOT_A_MESH, "%s.%s is %s, expected an array", field,
-                        v ? "vertices" : "faces", (v ? jv : jf) ? "not an array" : "missing");
-    }
     struct api_mesh_builder b;
     api_builder_init(&b);
-    if (!read_vertices(jv, field, &b, err) || !read_faces(jf, field, &b, err)) {
-        api_builder_free(&b);
+    return mesh_into(obj, field, &b, out, err);
+}
+
+bool api_mesh_from_cut(const struct cJSON *obj, const char *field, struct api_json_cut *c,
+                       int place, struct api_mesh *out, struct api_error *err)
+{
+    return mesh_into(obj, field, &c->mesh[place], out, err);
+}
+
+bool api_mesh_read_json_max(const char *text, size_t len, long max_vertices, struct api_mesh *out,
+                            struct api_error *err)
+{
+    struct api_json_cut c;
+    if (!api_json_cut(text, len, max_vertices, &c, err))
         return false;
+    cJSON *root = api_json_parse(c.rest, c.rest_len, &c, API_CODE_MALFORMED_JSON, "the mesh", err);
+    bool ok = false;
+    if (root) {
+        /* A whole request document ({"mesh": {...}}) is accepted as well. */
+        const cJSON *m = root;
+        int place = API_CUT_ROOT;
+        if (cJSON_IsObject(root) && !cJSON_GetObjectItemCaseSensitive(root, "vertices") &&
+            cJSON_IsObject(cJSON_GetObjectItemCaseSensitive(root, "mesh"))) {
+            m = cJSON_GetObjectItemCaseSensitive(root, "mesh");
+            place = API_CUT_MESH;
+        }
+        ok = api_mesh_from_cut(m, "mesh", &c, place, out, err);
+        cJSON_Delete(root);
     }
-    api_builder_finish(&b, out);
-    return true;
+    api_json_cut_free(&c);
+    return ok;
 }
 
 bool api_mesh_read_json(const char *text, size_t len, struct api_mesh *out, struct api_error *err)
 {
-    cJSON *root = api_json_parse(text, len, API_CODE_MALFORMED_JSON, "the mesh", err);
-    if (!root)
-        return false;
-    /* A whole request document ({"mesh": {...}}) is accepted as well. */
-    const cJSON *m = root;
-    if (cJSON_IsObject(root) && !cJSON_GetObjectItemCaseSensitive(root, "vertices") &&
-        cJSON_IsObject(cJSON_GetObjectItemCaseSensitive(root, "mesh")))
-        m = cJSON_GetObjectItemCaseSensitive(root, "mesh");
-    bool ok = api_mesh_from_cjson(m, "mesh", out, err);
-    cJSON_Delete(root);
-    return ok;
+    return api_mesh_read_json_max(text, len, 0, out, err);
 }

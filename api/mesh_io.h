@@ -67,6 +67,12 @@ bool api_mesh_ply_counts(const char *text, size_t len, long long *nv, long long 
                          struct api_error *err);
 /* {"vertices": [[x,y,z],...], "faces": [[a,b,c],...]} given as text. */
 bool api_mesh_read_json(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
+/* The same, refused (too_many_vertices) as soon as the vertex count passes
+ * max_vertices (0: no limit) or the triangles pass twice that. The arrays
+ * are read without a cJSON node per number (api/json_cut.h): the mesh costs
+ * its arrays, less than its text. */
+bool api_mesh_read_json_max(const char *text, size_t len, long max_vertices, struct api_mesh *out,
+                            struct api_error *err);
 /* The same from a parsed cJSON object; field names it in errors ("mesh"
  * gives "mesh.faces[3][1] is not an integer"). */
 struct cJSON;

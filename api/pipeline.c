@@ -167,6 +167,7 @@ void api_job_run(struct api_job *j, struct api_answer *a)
     a->solve_seconds = 0;
     a->solved = false;
     api_request_init(&r);
+    r.max_vertices = j->limits.max_vertices;
     if (!run_steps(j, &r, &s, a, &err))
         api_answer_problem(a, &err, j->instance);
     api_solution_free(&s);

@@ -7,6 +7,7 @@
 #include "api/request.h"
 #include "api/directions_sparse.h"
 #include "api/json.h"
+#include "api/json_cut.h"
 
 #include <cjson/cJSON.h>
 #include <stdlib.h>
@@ -61,8 +62,13 @@ bool api_request_read_mesh(struct api_request *r, const char *text, size_t len, 
                            struct api_error *err)
 {
     struct api_mesh m = {0, 0, NULL, NULL};
-    bool ok =
-        obj_only ? api_mesh_read_obj(text, len, &m, err) : api_mesh_read_any(text, len, &m, err);
+    bool ok;
+    if (obj_only)
+        ok = api_mesh_read_obj(text, len, &m, err);
+    else if (api_mesh_sniff(text, len) == API_FORMAT_JSON)
+        ok = api_mesh_read_json_max(text, len, r->max_vertices, &m, err);
+    else
+        ok = api_mesh_read_any(text, len, &m, err);
     if (!ok)
         return false;
     api_mesh_free(&r->mesh);
@@ -76,7 +82,7 @@ bool api_request_read_mesh(struct api_request *r, const char *text, size_t len, 
 /* The data members: the mesh (an object, or OBJ text) and the directions
  * (parsed now when the mesh is known, else kept as text for finish). */
 static bool json_mesh(struct api_request *r, const cJSON *jm, const cJSON *jo,
-                      struct api_error *err)
+                      struct api_json_cut *cut, struct api_error *err)
 {
     if (jm && jo)
         return api_fail(err, API_CODE_BAD_PARAMETER, "give either mesh or obj, not both");
@@ -86,7 +92,7 @@ static bool json_mesh(struct api_request *r, const cJSON *jm, const cJSON *jo,
         return api_request_read_mesh(r, jo->valuestring, strlen(jo->valuestring), true, err);
     }
     struct api_mesh m = {0, 0, NULL, NULL};
-    if (!api_mesh_from_cjson(jm, "mesh", &m, err))
+    if (!api_mesh_from_cut(jm, "mesh", cut, API_CUT_MESH, &m, err))
         return false;
     api_mesh_free(&r->mesh);
     r->mesh = m;
@@ -117,7 +123,8 @@ static bool json_directions(struct api_request *r, const cJSON *jd, struct api_e
 
 /* Every member of the document: typed rows first, data members after, so
  * the directions meet the mesh whatever the members' order. */
-static bool json_members(struct api_request *r, const cJSON *root, struct api_error *err)
+static bool json_members(struct api_request *r, const cJSON *root, struct api_json_cut *cut,
+                         struct api_error *err)
 {
     const cJSON *jm = NULL, *jo = NULL, *jd = NULL;
     bool seen[API_P_COUNT] = {false};
@@ -138,7 +145,7 @@ static bool json_members(struct api_request *r, const cJSON *root, struct api_er
         else if (!api_param_parse_json(id, j, &r->value[id], err))
             return false;
     }
-    if ((jm || jo) && !json_mesh(r, jm, jo, err))
+    if ((jm || jo) && !json_mesh(r, jm, jo, cut, err))
         return false;
     return !jd || json_directions(r, jd, err);
 }
@@ -146,15 +153,20 @@ static bool json_members(struct api_request *r, const cJSON *root, struct api_er
 bool api_request_from_json(struct api_request *r, const char *body, size_t len,
                            struct api_error *err)
 {
-    cJSON *root = api_json_parse(body, len, API_CODE_MALFORMED_JSON, "the request body", err);
+    struct api_json_cut cut;
+    if (!api_json_cut(body, len, r->max_vertices, &cut, err))
+        return false;
+    cJSON *root =
+        api_json_parse(cut.rest, cut.rest_len, &cut, API_CODE_MALFORMED_JSON, "the request body", err);
     bool ok = false;
     if (!root)
-        return false;
-    if (!cJSON_IsObject(root))
+        ok = false;
+    else if (!cJSON_IsObject(root))
         api_fail(err, API_CODE_MALFORMED_JSON, "the request body must be a JSON object");
     else
-        ok = json_members(r, root, err);
+        ok = json_members(r, root, &cut, err);
     cJSON_Delete(root);
+    api_json_cut_free(&cut);
     return ok;
 }
 
@@ -168,6 +180,11 @@ static bool check_limits(const struct api_request *r, const struct api_limits *l
         return api_fail(err, API_CODE_TOO_MANY_VERTICES,
                         "the mesh has %d vertices, the limit is %ld", r->mesh.nv,
                         lim->max_vertices);
+    if (lim->max_vertices > 0 && r->mesh.nf > 2 * lim->max_vertices)
+        return api_fail(err, API_CODE_TOO_MANY_VERTICES,
+                        "the mesh has %d triangles; a disk of at most %ld vertices (the limit) "
+                        "has fewer than %ld",
+                        r->mesh.nf, lim->max_vertices, 2 * lim->max_vertices);
     if (g->set && ((lim->max_grid_rows > 0 && g->ids[0] > lim->max_grid_rows) ||
                    (lim->max_grid_cols > 0 && g->ids[1] > lim->max_grid_cols)))
         return api_fail(err, API_CODE_GRID_TOO_LARGE, "grid %dx%d is over the limit %dx%d",

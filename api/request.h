@@ -26,6 +26,7 @@ struct api_request {
     unsigned char *given;                /* owned, nf flags (sparse directions), or NULL: all */
     struct api_value value[API_P_COUNT]; /* per parameter row */
     struct ap_options opts;              /* built by api_request_finish() */
+    long max_vertices; /* 0: none; JSON meshes are refused as soon as they pass it */
 };
 
 void api_request_init(struct api_request *r);
