@@ -91,6 +91,10 @@ static const struct entry api_table[API_CODE_COUNT] = {
     [API_CODE_MALFORMED_PLY] = {400, "malformed_ply", "the PLY mesh cannot be parsed"},
     [API_CODE_MALFORMED_ENCODING] = {400, "malformed_encoding",
                                      "the compressed request body cannot be decoded"},
+    [API_CODE_JOB_TOO_LARGE] = {413, "job_too_large",
+                                "the job needs more memory than the service may use"},
+    [API_CODE_RESPONSE_TOO_LARGE] = {413, "response_too_large",
+                                     "the answer would be larger than the limit"},
 };
 
 bool api_fail(struct api_error *err, enum api_code code, const char *fmt, ...)

@@ -40,6 +40,8 @@ enum api_code {
     API_CODE_FILE_UNWRITABLE,      /* CLI only: an output file cannot be written */
     API_CODE_MALFORMED_PLY,        /* 400 (PLY header or data) */
     API_CODE_MALFORMED_ENCODING,   /* 400: a gzip/deflate body that does not decode */
+    API_CODE_JOB_TOO_LARGE,        /* 413: its estimated peak is over --max-memory */
+    API_CODE_RESPONSE_TOO_LARGE,   /* 413: the answer would pass --max-response */
     API_CODE_COUNT
 };
 

@@ -299,3 +299,29 @@ cleanup_stream:
     deflateEnd(&s);
     return ok;
 }
+
+bool api_gzip_compressible(const char *ctype)
+{
+    return ctype && strncasecmp(ctype, "image/png", 9) != 0;
+}
+
+bool api_gzip_worthwhile(const char *ctype, size_t len)
+{
+    return api_gzip_compressible(ctype) && len >= API_GZIP_MIN_ANSWER;
+}
+
+bool api_gzip_body(struct api_buf *body)
+{
+    struct api_buf gz;
+    struct api_error err;
+    api_buf_init(&gz);
+    /* A document of digits compresses to about 40%: room for half at once. */
+    if (!api_buf_reserve(&gz, body->len / 2 + 64) ||
+        !api_gzip_compress(body->data, body->len, API_GZIP_RESPONSE_LEVEL, &gz, &err)) {
+        api_buf_free(&gz);
+        return false;
+    }
+    api_buf_free(body);
+    *body = gz;
+    return true;
+}

@@ -71,6 +71,19 @@ void api_gunzip_free(struct api_gunzip *z); /* NULL-safe */
 #define API_GZIP_HUFFMAN        0
 #define API_GZIP_RESPONSE_LEVEL API_GZIP_HUFFMAN
 
+/* Whether an answer of media type ctype and len bytes is worth
+ * compressing: not PNG (compressed already) and at least
+ * API_GZIP_MIN_ANSWER bytes (a smaller one would gain a few bytes, or lose). */
+#define API_GZIP_MIN_ANSWER 512
+bool api_gzip_worthwhile(const char *ctype, size_t len);
+/* Whether the Content-Encoding of an answer of media type ctype depends
+ * on Accept-Encoding (the answer then carries Vary: Accept-Encoding). */
+bool api_gzip_compressible(const char *ctype);
+
+/* Replaces body by its gzip compression at API_GZIP_RESPONSE_LEVEL; false
+ * (body unchanged) when out of memory. */
+bool api_gzip_body(struct api_buf *body);
+
 /* Appends data[0..n) gzip-compressed (one RFC 1952 member) at level to out.
  * False when out of memory (API_CODE_OUT_OF_MEMORY; out is then partial). */
 bool api_gzip_compress(const void *data, size_t n, int level, struct api_buf *out,

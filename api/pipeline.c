@@ -133,6 +133,29 @@ void api_answer_problem(struct api_answer *a, const struct api_error *err, const
     api_error_problem_json(err, instance, &a->body);
 }
 
+size_t api_answer_estimate(int format, const struct api_request *r)
+{
+    const struct api_value *g = &r->value[API_P_GRID];
+    size_t points = g->set ? (size_t)g->ids[0] * (size_t)g->ids[1] : 0;
+    const char *what = api_output_formats[format].what;
+    if (!strcmp(what, "json")) /* measured: 120-122 bytes a point, 40 a vertex */
+        return 120 * points + 40 * (size_t)r->mesh.nv;
+    if (!strcmp(what, "grid"))
+        return 80 * points;
+    return 0;
+}
+
+static bool response_fits(size_t bytes, size_t max, bool estimated, struct api_error *err)
+{
+    if (max == 0 || bytes <= max)
+        return true;
+    return api_fail(err, API_CODE_RESPONSE_TOO_LARGE,
+                    estimated ? "the answer would have about %zu bytes; the limit (--max-response) "
+                                "is %zu"
+                              : "the answer has %zu bytes; the limit (--max-response) is %zu",
+                    bytes, max);
+}
+
 /* Parse, check the output, solve; false with err. */
 static bool run_steps(struct api_job *j, struct api_request *r, struct api_solution *s,
                       struct api_answer *a, struct api_error *err)
@@ -140,7 +163,9 @@ static bool run_steps(struct api_job *j, struct api_request *r, struct api_solut
     bool ok = api_request_from_body(r, j->kind, &j->body, j->body_len, j->parts, j->query, err);
     if (r->have_mesh)
         a->vertices = r->mesh.nv;
-    if (!ok || !api_output_check(j->format, r, err))
+    if (!ok || !api_output_check(j->format, r, err) ||
+        !response_fits(api_answer_estimate(j->format, r), j->limits.max_response, true, err) ||
+        (j->admit && !j->admit(j->admit_ctx, r, err)))
         return false;
     ok = api_solve(r, &j->limits, j->exec, s, err);
     a->solved = s->ran;
@@ -148,7 +173,8 @@ static bool run_steps(struct api_job *j, struct api_request *r, struct api_solut
     if (!ok)
         return false;
     api_buf_init(&a->body);
-    if (!api_render(j->format, r, s, &a->body, err))
+    if (!api_render(j->format, r, s, &a->body, err) ||
+        !response_fits(a->body.len, j->limits.max_response, false, err))
         return false;
     a->status = 200;
     a->content_type = api_output_formats[j->format].media_type;

@@ -58,6 +58,11 @@ struct api_job {
     struct api_limits limits;
     const struct ap_exec *exec; /* for the core's parallel steps, or NULL */
     const char *instance;       /* request path, for problem documents */
+    /* Called once the request is read, before it is solved: the front
+     * end's chance to refuse it (or wait) for memory; false with err.
+     * NULL: none. */
+    bool (*admit)(void *ctx, const struct api_request *r, struct api_error *err);
+    void *admit_ctx;
 };
 
 struct api_answer {
@@ -73,6 +78,10 @@ void api_job_free(struct api_job *j); /* what is still owned; idempotent */
 /* Runs j and fills a (a problem document on any failure; a->body is always
  * set, or marked failed when even that could not be allocated). */
 void api_job_run(struct api_job *j, struct api_answer *a);
+/* The answer's size as format would write it for r, estimated before
+ * solving (bytes; 0 when it does not grow with the grid): the JSON
+ * document takes about 120 bytes per grid point, the grid OBJ about 80. */
+size_t api_answer_estimate(int format, const struct api_request *r);
 /* a := the problem document of err. */
 void api_answer_problem(struct api_answer *a, const struct api_error *err, const char *instance);
 

@@ -18,6 +18,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "server/memory_budget.h"
+
 enum kind { K_TEXT, K_INT, K_LONG, K_SIZE, K_GRID, K_SECONDS, K_ENUM };
 
 struct setting {
@@ -48,6 +50,11 @@ static const struct setting settings[] = {
      "pending-job limit; a full queue answers 503"},
     {"max-body", F(max_body), K_SIZE, 1, (double)SIZE_MAX, NULL, NULL, "256M", "BYTES",
      "largest request body, K/M/G suffixes"},
+    {"max-memory", F(max_memory), K_SIZE, 1 << 20, (double)SIZE_MAX, NULL,
+     srv_memory_default_limit, "auto", "BYTES",
+     "bodies plus estimated job peaks (auto: cgroup limit, else 75% of RAM)"},
+    {"max-response", F(max_response), K_SIZE, 1, (double)SIZE_MAX, NULL, NULL, "1G", "BYTES",
+     "largest answer; a bigger grid is refused before solving"},
     {"max-vertices", F(max_vertices), K_LONG, 0, (double)LONG_MAX, NULL, NULL, "5000000", "N",
      "largest mesh, 0 = unlimited"},
     {"max-grid", F(max_grid), K_GRID, 0, INT_MAX, NULL, NULL, "4096x4096", "RxC",
@@ -151,6 +158,8 @@ static bool set_field(struct srv_config *c, const struct setting *st, const char
     case K_LONG:
         return parse_long(value, st, (long *)field);
     case K_SIZE:
+        if (st->automatic && !strcmp(value, "auto"))
+            return (*(size_t *)field = (size_t)st->automatic(), true);
         return srv_parse_size(value, (size_t *)field) && *(size_t *)field >= st->lo;
     case K_GRID:
         return parse_grid(value, (int *)field);

@@ -20,6 +20,8 @@ struct srv_config {
     int queue;           /* pending-job limit */
     int http_threads;    /* libmicrohttpd polling threads */
     size_t max_body;     /* bytes */
+    size_t max_memory;   /* bytes: bodies + estimated job peaks (server/memory_budget.h) */
+    size_t max_response; /* bytes of an answer document */
     long max_vertices;   /* 0 = unlimited */
     int max_grid[2];     /* rows, columns */
     double job_timeout;  /* seconds from arrival to answer */

@@ -133,8 +133,7 @@ static void request_completed(void *cls, struct MHD_Connection *conn, void **con
     srv_log_request(rq->method, rq->path, status, rq->bytes, (srv_now() - rq->t0) * 1000,
                     rq->vertices);
     srv_job_release(rq->job);
-    free(rq->body);
-    srv_multipart_free(&rq->mp);
+    srv_post_free(rq);
     api_parts_free(rq->query);
     if (rq->counted_solve)
         atomic_fetch_sub(&s->solves_in_flight, 1);

@@ -12,6 +12,7 @@
 #include "api/exec_pthreads.h"
 #include "server/config.h"
 #include "server/job.h"
+#include "server/memory_budget.h"
 #include "server/metrics.h"
 #include "server/worker_pool.h"
 
@@ -20,6 +21,7 @@ struct srv_server {
     struct srv_pool *pool;
     struct srv_metrics *metrics;
     struct srv_jobs *jobs;
+    struct srv_memory *memory; /* --max-memory (server/memory_budget.h) */
     struct MHD_Daemon *mhd;
     bool quiesced;               /* MHD_quiesce_daemon done, listen socket closed */
     atomic_int in_flight;        /* requests received and not yet completed */

@@ -99,6 +99,36 @@ static enum MHD_Result shutting_down(struct request *rq, struct MHD_Connection *
                             "the service is shutting down; retry on another instance");
 }
 
+/* Content-Encoding: identity, or a decoder for gzip and deflate. */
+static bool body_encoding(struct request *rq, struct MHD_Connection *conn, struct api_error *err)
+{
+    const char *ce = MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "Content-Encoding");
+    enum api_encoding enc;
+    if (!api_encoding_parse(ce, &enc, err))
+        return false;
+    if (enc != API_ENCODING_IDENTITY &&
+        !(rq->gz = api_gunzip_new(enc, rq->srv->cfg.max_body, err)))
+        return false;
+    return true;
+}
+
+/* The body must fit in --max-memory (never: 413; not now: 503). */
+static bool body_memory(struct request *rq, unsigned long long length, struct api_error *err)
+{
+    struct srv_memory *m = rq->srv->memory;
+    size_t limit = srv_memory_limit(m), used = srv_memory_used(m);
+    if (length > limit)
+        return api_fail(err, API_CODE_JOB_TOO_LARGE,
+                        "the body has %llu bytes; more than --max-memory (%zu) can hold", length,
+                        limit);
+    if (length > limit - (used < limit ? used : limit))
+        return api_fail(err, API_CODE_OUT_OF_MEMORY,
+                        "the body has %llu bytes and %zu of the %zu bytes of --max-memory are "
+                        "in use; retry later",
+                        length, used, limit);
+    return true;
+}
+
 enum MHD_Result srv_post_begin(struct request *rq, struct MHD_Connection *conn)
 {
     struct srv_server *s = rq->srv;
@@ -108,7 +138,8 @@ enum MHD_Result srv_post_begin(struct request *rq, struct MHD_Connection *conn)
     if (atomic_load(&s->draining))
         return shutting_down(rq, conn);
     if (!negotiate(rq, conn, &err) || !body_kind(rq, conn, &err) ||
-        !body_length(rq, conn, &length, &err))
+        !body_length(rq, conn, &length, &err) || !body_memory(rq, length, &err) ||
+        !body_encoding(rq, conn, &err))
         return srv_send_error(rq, conn, &err, NULL);
     /* A full queue answers now, before the client uploads anything. */
     if (srv_pool_is_full(s->pool))
@@ -120,32 +151,71 @@ enum MHD_Result srv_post_begin(struct request *rq, struct MHD_Connection *conn)
         if (!srv_multipart_begin(&rq->mp, conn))
             return srv_send_problem(rq, conn, API_CODE_MALFORMED_MULTIPART, NULL, "%s",
                                     rq->mp.error);
-    } else if (length > 0) {
-        /* One buffer of the announced size: no reallocation, no copy. */
-        rq->body = malloc((size_t)length + 1);
-        if (!rq->body)
-            return srv_send_problem(rq, conn, API_CODE_OUT_OF_MEMORY, NULL,
-                                    "no memory for a %llu-byte body", length);
-        rq->cap = (size_t)length + 1;
-        rq->body[0] = '\0';
     }
+    /* Nothing is allocated for the body yet: its buffer grows as it
+     * arrives (an announced length costs nothing until it is sent). */
+    rq->announced = (size_t)length;
+    rq->accepts_gzip =
+        api_accepts_gzip(MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "Accept-Encoding"));
     rq->phase = PH_BODY;
     return MHD_YES;
 }
 
-/* Appends to the one body buffer, growing it geometrically up to the limit. */
+/* Stops keeping the body; the answer goes out at its end (libmicrohttpd
+ * cannot answer mid-upload). */
+static void body_fail(struct request *rq, const struct api_error *err)
+{
+    rq->body_failed = true;
+    rq->body_err = *err;
+    free(rq->body);
+    rq->body = NULL;
+    rq->len = rq->cap = 0;
+    api_buf_free(&rq->plain);
+    srv_multipart_free(&rq->mp);
+    api_gunzip_free(rq->gz);
+    rq->gz = NULL;
+}
+
+/* Takes budget so that the body holds `bytes` in all; false with the body
+ * failed (503) when --max-memory is taken. */
+static bool charge(struct request *rq, size_t bytes)
+{
+    struct srv_memory *m = rq->srv->memory;
+    if (bytes <= rq->charged)
+        return true;
+    if (srv_memory_take(m, bytes - rq->charged)) {
+        rq->charged = bytes;
+        return true;
+    }
+    struct api_error err;
+    api_fail(&err, API_CODE_OUT_OF_MEMORY,
+             "the body needs %zu bytes and %zu of the %zu bytes of --max-memory are in use; "
+             "retry later",
+             bytes, srv_memory_used(m), srv_memory_limit(m));
+    body_fail(rq, &err);
+    return false;
+}
+
+/* Appends to the one body buffer, grown geometrically from 64 KiB up to
+ * the announced length (or --max-body when chunked). */
 static void append(struct request *rq, const char *data, size_t size)
 {
-    size_t max = rq->srv->cfg.max_body;
+    size_t max = (rq->announced ? rq->announced : rq->srv->cfg.max_body) + 1;
     if (rq->len + size + 1 > rq->cap) {
         size_t cap = rq->cap ? rq->cap : 65536;
         while (cap < rq->len + size + 1)
             cap *= 2;
-        if (cap > max + 1)
-            cap = max + 1;
+        if (cap > max)
+            cap = max;
+        if (cap < rq->len + size + 1)
+            cap = rq->len + size + 1; /* more than announced: libmicrohttpd stops it */
+        if (!charge(rq, cap))
+            return;
         char *p = realloc(rq->body, cap);
         if (!p) {
-            rq->too_large = true; /* reported as 413: we cannot hold it */
+            struct api_error err;
+            api_fail(&err, API_CODE_OUT_OF_MEMORY, "no memory for a %zu-byte body", cap);
+            body_fail(rq, &err);
             return;
         }
         rq->body = p;
@@ -156,24 +226,58 @@ static void append(struct request *rq, const char *data, size_t size)
     rq->body[rq->len] = '\0';
 }
 
+/* A piece of a compressed body: decoded into rq->plain (multipart: and
+ * handed on at once), the decoded size held to --max-body. */
+static void decode(struct request *rq, const char *data, size_t size)
+{
+    struct api_error err;
+    if (!api_gunzip_feed(rq->gz, data, size, &rq->plain, &err)) {
+        body_fail(rq, &err);
+        return;
+    }
+    if (rq->is_multipart) {
+        if (!charge(rq, api_gunzip_decoded(rq->gz)))
+            return;
+        srv_multipart_feed(&rq->mp, rq->plain.data ? rq->plain.data : "", rq->plain.len);
+        rq->plain.len = 0;
+    } else {
+        charge(rq, rq->plain.cap);
+    }
+}
+
 void srv_post_body_piece(struct request *rq, const char *data, size_t size)
 {
+    struct api_error err;
     rq->received += size;
-    if (rq->too_large)
+    if (rq->body_failed)
         return;
     if (rq->received > rq->srv->cfg.max_body) {
-        /* Chunked and over the limit: stop keeping the bytes; the 413 goes
-         * out at the end of the body (libmicrohttpd cannot answer mid-upload). */
-        rq->too_large = true;
-        free(rq->body);
-        rq->body = NULL;
-        rq->len = rq->cap = 0;
-        srv_multipart_free(&rq->mp);
+        /* Chunked and over the limit. */
+        api_fail(&err, API_CODE_BODY_TOO_LARGE,
+                 "the body has %zu bytes or more; the limit (--max-body) is %zu", rq->received,
+                 rq->srv->cfg.max_body);
+        body_fail(rq, &err);
+    } else if (rq->gz) {
+        decode(rq, data, size);
     } else if (rq->is_multipart) {
-        srv_multipart_feed(&rq->mp, data, size);
+        if (charge(rq, rq->received))
+            srv_multipart_feed(&rq->mp, data, size);
     } else {
         append(rq, data, size);
     }
+}
+
+void srv_post_free(struct request *rq)
+{
+    free(rq->body);
+    rq->body = NULL;
+    api_buf_free(&rq->plain);
+    srv_multipart_free(&rq->mp);
+    api_gunzip_free(rq->gz);
+    rq->gz = NULL;
+    if (rq->charged)
+        srv_memory_give(rq->srv->memory, rq->charged);
+    rq->charged = 0;
 }
 
 /* The job for the body: it takes over the body, the parts and the query. */
@@ -195,6 +299,13 @@ static struct srv_job *make_job(struct request *rq)
     j->in.limits.max_vertices = s->cfg.max_vertices;
     j->in.limits.max_grid_rows = s->cfg.max_grid[0];
     j->in.limits.max_grid_cols = s->cfg.max_grid[1];
+    j->in.limits.max_response = s->cfg.max_response;
+    j->in.admit = srv_job_admit;
+    j->in.admit_ctx = j;
+    j->memory = s->memory;
+    j->gzip_answer = rq->accepts_gzip;
+    j->charged = rq->charged; /* the body's bytes: the job's now */
+    rq->charged = 0;
     j->in.exec = &s->exec.exec;
     j->in.instance = j->instance;
     return j;
@@ -203,10 +314,17 @@ static struct srv_job *make_job(struct request *rq)
 enum MHD_Result srv_post_end(struct request *rq, struct MHD_Connection *conn)
 {
     struct srv_server *s = rq->srv;
-    if (rq->too_large)
-        return srv_send_problem(rq, conn, API_CODE_BODY_TOO_LARGE, NULL,
-                                "the body has %zu bytes or more; the limit (--max-body) is %zu",
-                                rq->received, s->cfg.max_body);
+    struct api_error err;
+    if (rq->gz && !rq->body_failed && !api_gunzip_finish(rq->gz, &err))
+        body_fail(rq, &err);
+    if (rq->body_failed)
+        return srv_send_error(rq, conn, &rq->body_err, NULL);
+    if (rq->gz && !rq->is_multipart) { /* the decoded body is the body */
+        rq->body = rq->plain.data;
+        rq->len = rq->plain.len;
+        rq->cap = rq->plain.cap;
+        api_buf_init(&rq->plain);
+    }
     if (rq->is_multipart && !srv_multipart_end(&rq->mp))
         return srv_send_problem(rq, conn, API_CODE_MALFORMED_MULTIPART, NULL, "%s", rq->mp.error);
     if (!rq->is_multipart && rq->len == 0)
@@ -233,6 +351,7 @@ enum MHD_Result srv_post_answer(struct request *rq, struct MHD_Connection *conn)
     rq->vertices = j->out.vertices;
     if (j->client_gone)
         return MHD_NO; /* nobody to answer: close */
+    rq->gzipped = j->gzipped;
     return srv_send_buffer(rq, conn, j->out.status, j->out.content_type, &j->out.body, NULL,
                            j->out.status == 503 ? 1 : 0, j->out.status == 503);
 }

@@ -28,6 +28,10 @@ static enum MHD_Result queue_response(struct request *rq, struct MHD_Connection 
     }
     if (close)
         MHD_add_response_header(resp, MHD_HTTP_HEADER_CONNECTION, "close");
+    if (api_gzip_compressible(ctype) && status != MHD_HTTP_NOT_MODIFIED)
+        MHD_add_response_header(resp, MHD_HTTP_HEADER_VARY, MHD_HTTP_HEADER_ACCEPT_ENCODING);
+    if (rq->gzipped)
+        MHD_add_response_header(resp, MHD_HTTP_HEADER_CONTENT_ENCODING, "gzip");
     /* Counted before it is queued, so a client that has its answer sees it
      * in /metrics. */
     srv_metrics_request(rq->srv->metrics, rq->route, status);
@@ -44,6 +48,10 @@ enum MHD_Result srv_send_buffer(struct request *rq, struct MHD_Connection *conn,
 {
     struct MHD_Response *resp;
     rq->bytes = 0;
+    if (body && body->data && !body->failed && !rq->gzipped &&
+        api_gzip_worthwhile(ctype, body->len) &&
+        api_accepts_gzip(MHD_lookup_connection_value(conn, MHD_HEADER_KIND, "Accept-Encoding")))
+        rq->gzipped = api_gzip_body(body);
     if (body && body->data && !body->failed) {
         resp = MHD_create_response_from_buffer(body->len, body->data, MHD_RESPMEM_MUST_FREE);
         if (resp) {

@@ -18,6 +18,7 @@
 #include <microhttpd.h>
 
 #include "api/error.h"
+#include "api/gzip.h"
 #include "api/part.h"
 #include "api/pipeline.h"
 #include "server/http.h"
@@ -39,13 +40,20 @@ struct request {
     enum api_body_kind kind;
     char *body;
     size_t len, cap, received;
-    bool too_large;
+    size_t announced;           /* Content-Length; 0 when chunked */
+    size_t charged;             /* bytes of the memory budget the body holds */
+    bool body_failed;           /* body_err says why; answered at the end of the body */
+    struct api_error body_err;
+    struct api_gunzip *gz;      /* Content-Encoding gzip or deflate: the decoder */
+    struct api_buf plain;       /* what gz decoded (multipart: the last piece) */
     bool is_multipart;
     struct srv_multipart mp;
     struct api_part *query;
     int format; /* the output row (api/output.h) */
     struct srv_job *job;
     bool counted_solve; /* counted in srv_server.solves_in_flight */
+    bool gzipped;       /* the answer's body is gzip-compressed already */
+    bool accepts_gzip;  /* Accept-Encoding allows gzip (read at the headers) */
     /* for the log line and metrics */
     int status;
     size_t bytes;
@@ -79,6 +87,8 @@ enum MHD_Result srv_get_route(struct request *rq, struct MHD_Connection *conn);
 /* http_post.c: POST /v1/parameterize. */
 enum MHD_Result srv_post_begin(struct request *rq, struct MHD_Connection *conn);
 void srv_post_body_piece(struct request *rq, const char *data, size_t size);
+/* Frees the body and gives its memory back (request_completed). */
+void srv_post_free(struct request *rq);
 enum MHD_Result srv_post_end(struct request *rq, struct MHD_Connection *conn);
 enum MHD_Result srv_post_answer(struct request *rq, struct MHD_Connection *conn);
 

@@ -20,6 +20,7 @@
 #define _GNU_SOURCE /* POLLRDHUP */
 #include "server/job.h"
 
+#include <malloc.h>
 #include <poll.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -27,7 +28,13 @@
 #include <string.h>
 #include <time.h>
 
+#include "api/gzip.h"
+#include "server/memory_budget.h"
+
 #define WATCH_PERIOD_MS 50
+/* After a job estimated above this, free heap pages go back to the system
+ * (glibc keeps them otherwise: docs/memory.md). */
+#define TRIM_ABOVE ((size_t)64 << 20)
 
 struct srv_jobs {
     pthread_mutex_t mu;
@@ -51,6 +58,8 @@ double srv_now(void)
 
 static void job_free(struct srv_job *j)
 {
+    if (j->memory && j->charged)
+        srv_memory_give(j->memory, j->charged);
     api_job_free(&j->in);
     api_buf_free(&j->out.body);
     free(j);
@@ -118,16 +127,52 @@ static void job_run(struct srv_task *t)
     struct api_answer out;
     memset(&out, 0, sizeof out);
     api_job_run(&j->in, &out);
+    bool gzipped = j->gzip_answer && api_gzip_worthwhile(out.content_type, out.body.len) &&
+                   !out.body.failed && api_gzip_body(&out.body);
+    if (j->memory && j->charged > out.body.cap) { /* the answer stays until sent */
+        size_t big = j->charged;
+        srv_memory_give(j->memory, j->charged - out.body.cap);
+        j->charged = out.body.cap;
+        if (big > TRIM_ABOVE)
+            malloc_trim(0);
+    }
     if (out.solved)
         srv_metrics_solve(js->metrics, out.solve_seconds, out.vertices);
     if (claim(j)) {
         j->out = out;
+        j->gzipped = gzipped;
         resume(j);
     } else {
         api_buf_free(&out.body);
         srv_metrics_event(js->metrics, SRV_EV_JOB_DISCARDED);
     }
     unref(j); /* the pool's reference */
+}
+
+bool srv_job_admit(void *ctx, const struct api_request *r, struct api_error *err)
+{
+    struct srv_job *j = ctx;
+    const struct api_value *g = &r->value[API_P_GRID];
+    long rows = g->set ? g->ids[0] : 0, cols = g->set ? g->ids[1] : 0;
+    size_t need = srv_memory_job_estimate(r->mesh.nv, r->mesh.nf, rows * cols);
+    size_t limit = srv_memory_limit(j->memory), mb = 1 << 20;
+    if (need > limit)
+        return api_fail(err, API_CODE_JOB_TOO_LARGE,
+                        "the job (%d vertices, %d faces, grid %ldx%ld) needs about %zu MB; "
+                        "--max-memory is %zu MB",
+                        r->mesh.nv, r->mesh.nf, rows, cols, need / mb, limit / mb);
+    if (need <= j->charged)
+        return true;
+    double deadline = srv_now() + SRV_MEMORY_WAIT;
+    if (deadline > j->deadline)
+        deadline = j->deadline;
+    if (!srv_memory_take_wait(j->memory, need - j->charged, deadline))
+        return api_fail(err, API_CODE_OUT_OF_MEMORY,
+                        "the job needs about %zu MB and %zu of the %zu MB of --max-memory are "
+                        "in use; retry later",
+                        need / mb, srv_memory_used(j->memory) / mb, limit / mb);
+    j->charged = need;
+    return true;
 }
 
 struct srv_job *srv_job_new(struct srv_jobs *js)

@@ -121,7 +121,8 @@ int main(int argc, char **argv)
     atomic_init(&s.solves_in_flight, 0);
     atomic_init(&s.draining, false);
     s.metrics = srv_metrics_create();
-    s.pool = s.metrics ? srv_pool_create(s.cfg.workers, s.cfg.queue) : NULL;
+    s.memory = srv_memory_create(s.cfg.max_memory);
+    s.pool = s.metrics && s.memory ? srv_pool_create(s.cfg.workers, s.cfg.queue) : NULL;
     s.jobs = s.pool ? srv_jobs_create(s.pool, s.metrics) : NULL;
     if (!s.jobs) {
         fprintf(stderr, "anisoparamd: cannot start %d workers\n", s.cfg.workers);
