@@ -163,7 +163,9 @@ static bool run_steps(struct api_job *j, struct api_request *r, struct api_solut
     bool ok = api_request_from_body(r, j->kind, &j->body, j->body_len, j->parts, j->query, err);
     if (r->have_mesh)
         a->vertices = r->mesh.nv;
-    if (!ok || !api_output_check(j->format, r, err) ||
+    /* The limits first (api_solve checks them again: it is idempotent),
+     * then the size of the answer and the memory of the job. */
+    if (!ok || !api_output_check(j->format, r, err) || !api_request_finish(r, &j->limits, err) ||
         !response_fits(api_answer_estimate(j->format, r), j->limits.max_response, true, err) ||
         (j->admit && !j->admit(j->admit_ctx, r, err)))
         return false;

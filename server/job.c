@@ -34,7 +34,9 @@
 #define WATCH_PERIOD_MS 50
 /* After a job estimated above this, free heap pages go back to the system
  * (glibc keeps them otherwise: docs/memory.md). */
+#ifndef TRIM_ABOVE /* -DTRIM_ABOVE=SIZE_MAX: never (to measure what it gains) */
 #define TRIM_ABOVE ((size_t)64 << 20)
+#endif
 
 struct srv_jobs {
     pthread_mutex_t mu;

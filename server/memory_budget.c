@@ -14,12 +14,13 @@
 
 #include "server/job.h" /* srv_now */
 
-/* The job model's coefficients, bytes (fitted in docs/memory.md). */
-#define JOB_BASE          (16.0 * 1024 * 1024)
-#define JOB_PER_VERTEX    300.0
-#define JOB_PER_FACE      300.0
-#define JOB_PER_POINT     320.0
-#define JOB_PER_GRID_FACE 60.0
+/* The job model's coefficients, bytes: the least-squares fit of 21
+ * measured peaks, times 1.12 so that none is under-estimated by more
+ * than 1% (docs/memory.md, "Job estimate"). */
+#define JOB_BASE             (14.0 * 1024 * 1024)
+#define JOB_PER_ELEMENT      320.0 /* a vertex or a face */
+#define JOB_PER_POINT        315.0 /* a grid point */
+#define JOB_PER_GRID_ELEMENT 44.0  /* with a grid: the approximation's search tree */
 
 struct srv_memory {
     pthread_mutex_t mu;
@@ -130,11 +131,9 @@ long srv_memory_default_limit(void)
 
 size_t srv_memory_job_estimate(long vertices, long faces, long grid_points)
 {
-    /* Bytes per element (docs/memory.md, "Job estimate"); a grid adds the
-     * approximation's search tree, which grows with the faces. */
     double v = vertices > 0 ? (double)vertices : 0, f = faces > 0 ? (double)faces : 0;
     double g = grid_points > 0 ? (double)grid_points : 0;
-    double bytes = JOB_BASE + JOB_PER_VERTEX * v + JOB_PER_FACE * f + JOB_PER_POINT * g +
-                   (g > 0 ? JOB_PER_GRID_FACE * f : 0);
+    double bytes = JOB_BASE + JOB_PER_ELEMENT * (v + f) + JOB_PER_POINT * g +
+                   (g > 0 ? JOB_PER_GRID_ELEMENT * (v + f) : 0);
     return bytes < (double)SIZE_MAX / 2 ? (size_t)bytes : SIZE_MAX / 2;
 }

@@ -73,6 +73,22 @@ static void request_content(struct api_buf *b)
     api_buf_puts(b, "}");
 }
 
+/* POST's parameters: the query's, then the content-coding headers. */
+static void post_parameters(struct api_buf *b)
+{
+    api_params_query_parameters(b);
+    if (b->failed || b->len < 2 || b->data[b->len - 1] != ']')
+        return;
+    b->data[--b->len] = '\0';
+    api_buf_puts(b, ",{\"name\":\"Content-Encoding\",\"in\":\"header\",\"description\":"
+                    "\"The body's coding: gzip (or x-gzip), deflate (zlib) or identity; one coding. "
+                    "Another is 415; a body that does not decode 400 malformed_encoding; a decoded "
+                    "size over max_body 413.\",\"schema\":{\"type\":\"string\"}},"
+                    "{\"name\":\"Accept-Encoding\",\"in\":\"header\",\"description\":"
+                    "\"gzip (or *) with q > 0: the answer may come gzip-compressed.\","
+                    "\"schema\":{\"type\":\"string\"}}]");
+}
+
 /* Whether a media type is text (else its answers are bytes: format binary). */
 static bool textual(const char *mt)
 {
@@ -241,6 +257,8 @@ static cJSON *generate(const char *name)
     api_buf_init(&b);
     if (!strcmp(name, "query-parameters"))
         api_params_query_parameters(&b);
+    else if (!strcmp(name, "post-parameters"))
+        post_parameters(&b);
     else if (!strcmp(name, "json-properties"))
         api_params_object_properties(API_IN_JSON, "#/components/schemas/Request/properties/", &b);
     else if (!strcmp(name, "form-properties"))

@@ -5,14 +5,15 @@
 //
 // "The server accepts" means it answers 200, or refuses for a reason no
 // schema can state (a 422 from the mesh's content, a direction count that is
-// not the face count, a grid over the daemon's --max-grid). Text values (the
+// not the face count, a grid over the daemon's --max-grid, an answer over
+// --max-response or a job over --max-memory). Text values (the
 // query string, fields) are read as OpenAPI's form style reads them: a text
 // is valid when one of its readings -- the string itself, true/false, a
 // decimal number -- validates.
 import { form, request } from "./http.mjs";
 
 const T = "/v1/parameterize";
-const SEMANTIC = new Set(["directions_count", "grid_too_large"]);
+const SEMANTIC = new Set(["directions_count", "grid_too_large", "response_too_large", "job_too_large"]);
 
 // Rules between parameters are in their descriptions, not in the schemas
 // (output=grid needs a grid, smoothing needs a field): a probe of such a
