@@ -53,6 +53,8 @@ static const struct setting settings[] = {
     {"max-memory", F(max_memory), K_SIZE, 1 << 20, (double)SIZE_MAX, NULL,
      srv_memory_default_limit, "auto", "BYTES",
      "bodies plus estimated job peaks (auto: cgroup limit, else 75% of RAM)"},
+    {"memory-wait", F(memory_wait), K_SECONDS, 0, 3600, NULL, NULL, "10", "S",
+     "seconds a job that does not fit in --max-memory waits before 503"},
     {"max-response", F(max_response), K_SIZE, 1, (double)SIZE_MAX, NULL, NULL, "1G", "BYTES",
      "largest answer; a bigger grid is refused before solving"},
     {"max-vertices", F(max_vertices), K_LONG, 0, (double)LONG_MAX, NULL, NULL, "5000000", "N",

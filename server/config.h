@@ -22,6 +22,7 @@ struct srv_config {
     size_t max_body;     /* bytes */
     size_t max_memory;   /* bytes: bodies + estimated job peaks (server/memory_budget.h) */
     size_t max_response; /* bytes of an answer document */
+    double memory_wait;  /* seconds a job waits for --max-memory before 503 */
     long max_vertices;   /* 0 = unlimited */
     int max_grid[2];     /* rows, columns */
     double job_timeout;  /* seconds from arrival to answer */

@@ -303,6 +303,7 @@ static struct srv_job *make_job(struct request *rq)
     j->in.admit = srv_job_admit;
     j->in.admit_ctx = j;
     j->memory = s->memory;
+    j->memory_wait = s->cfg.memory_wait;
     j->gzip_answer = rq->accepts_gzip;
     j->charged = rq->charged; /* the body's bytes: the job's now */
     rq->charged = 0;

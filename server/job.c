@@ -165,7 +165,7 @@ bool srv_job_admit(void *ctx, const struct api_request *r, struct api_error *err
                         r->mesh.nv, r->mesh.nf, rows, cols, need / mb, limit / mb);
     if (need <= j->charged)
         return true;
-    double deadline = srv_now() + SRV_MEMORY_WAIT;
+    double deadline = srv_now() + j->memory_wait;
     if (deadline > j->deadline)
         deadline = j->deadline;
     if (!srv_memory_take_wait(j->memory, need - j->charged, deadline))

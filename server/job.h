@@ -37,6 +37,7 @@ struct srv_job {
     char instance[256];    /* the request path, for problem documents */
     struct srv_memory *memory; /* the budget (server/memory_budget.h), or NULL */
     size_t charged;            /* of it: the body's bytes, then the job's estimate */
+    double memory_wait;        /* --memory-wait */
     struct api_job in;     /* read by the worker only */
     struct api_answer out; /* written by whoever answers */
     bool gzip_answer;      /* the client accepts gzip: the worker compresses */
@@ -67,9 +68,8 @@ double srv_now(void); /* CLOCK_MONOTONIC seconds */
 /* The admission of j->in (api_job.admit, ctx = j): the job's estimated
  * peak (srv_memory_job_estimate) taken from j->memory, beyond what its body
  * holds already; 413 job_too_large when it can never fit, and when it does
- * not fit now a wait of up to SRV_MEMORY_WAIT seconds (within the job's
+ * not fit now a wait of up to j->memory_wait seconds (within the job's
  * deadline) for running jobs to finish, then 503 out_of_memory. */
 bool srv_job_admit(void *ctx, const struct api_request *r, struct api_error *err);
-#define SRV_MEMORY_WAIT 10.0
 
 #endif

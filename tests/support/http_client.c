@@ -240,6 +240,8 @@ static size_t on_header(char *p, size_t sz, size_t n, void *arg)
     size_t k = sz * n;
     header_value(p, k, "Retry-After", r->retry_after, sizeof r->retry_after);
     header_value(p, k, "Allow", r->allow, sizeof r->allow);
+    header_value(p, k, "Content-Encoding", r->content_encoding, sizeof r->content_encoding);
+    header_value(p, k, "Vary", r->vary, sizeof r->vary);
     return k;
 }
 
@@ -347,6 +349,12 @@ bool http_do(const struct http_daemon *d, const struct http_req *q, struct http_
         snprintf(hdr, sizeof hdr, "Accept: %s", q->accept);
         h = curl_slist_append(h, hdr);
     }
+    if (q->content_encoding) {
+        snprintf(hdr, sizeof hdr, "Content-Encoding: %s", q->content_encoding);
+        h = curl_slist_append(h, hdr);
+    }
+    if (q->accept_gzip)
+        curl_easy_setopt(c, CURLOPT_ACCEPT_ENCODING, "gzip");
     if (q->nparts > 0) {
         mime = curl_mime_init(c);
         for (int i = 0; i < q->nparts; i++) {
@@ -389,6 +397,9 @@ bool http_do(const struct http_daemon *d, const struct http_req *q, struct http_
     curl_off_t up = 0;
     curl_easy_getinfo(c, CURLINFO_SIZE_UPLOAD_T, &up);
     r->uploaded = (long long)up;
+    curl_off_t down = 0;
+    curl_easy_getinfo(c, CURLINFO_SIZE_DOWNLOAD_T, &down);
+    r->downloaded = (long long)down;
     r->body = sink.data ? sink.data : strdup("");
     r->len = sink.len;
     record_answer(c, q, r);

@@ -47,6 +47,9 @@ struct http_resp {
     char allow[64];
     double seconds;     /* total time */
     long long uploaded; /* request body bytes curl sent */
+    long long downloaded; /* answer body bytes received (compressed, if it was) */
+    char content_encoding[32];
+    char vary[64];
 };
 
 struct http_part {
@@ -66,6 +69,8 @@ struct http_req {
     const struct http_part *parts; /* multipart/form-data when nparts > 0 */
     int nparts;
     bool chunked;    /* Transfer-Encoding: chunked instead of Content-Length */
+    const char *content_encoding; /* sent as Content-Encoding, or NULL */
+    bool accept_gzip; /* Accept-Encoding: gzip; curl decodes the answer */
     long timeout_ms; /* 0: 60 s */
 };
 
