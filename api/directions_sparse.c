@@ -188,8 +188,8 @@ bool api_directions_read_sparse(const char *text, size_t len, int nf, double **o
     while (p < end && (is_sep(*p) || *p == '\n'))
         p++;
     if (p < end && *p == '[') {
-        cJSON *root =
-            api_json_parse(text, len, NULL, API_CODE_MALFORMED_DIRECTIONS, "the direction field", err);
+        cJSON *root = api_json_parse(text, len, NULL, API_CODE_MALFORMED_DIRECTIONS,
+                                     "the direction field", err);
         if (!root)
             return false;
         bool ok = api_directions_sparse_from_cjson(root, "directions", nf, out, given, err);

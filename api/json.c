@@ -85,8 +85,7 @@ static bool strict(const cJSON *root, const char *end_of_value, const char *text
         p++;
     if (p < text + len) {
         size_t off = (size_t)(p - text);
-        return api_fail(err, code,
-                        "%s has content after its JSON value (at byte %zu)", what,
+        return api_fail(err, code, "%s has content after its JSON value (at byte %zu)", what,
                         cut ? api_json_cut_offset(cut, off) : off);
     }
     bool nomem = false;
@@ -94,8 +93,7 @@ static bool strict(const cJSON *root, const char *end_of_value, const char *text
     if (nomem)
         return api_fail(err, API_CODE_OUT_OF_MEMORY, "out of memory checking %s", what);
     if (dup)
-        return api_fail(err, code, "%s: member \"%s\" appears twice in an object",
-                        what, dup);
+        return api_fail(err, code, "%s: member \"%s\" appears twice in an object", what, dup);
     return true;
 }
 

@@ -156,8 +156,8 @@ bool api_request_from_json(struct api_request *r, const char *body, size_t len,
     struct api_json_cut cut;
     if (!api_json_cut(body, len, r->max_vertices, &cut, err))
         return false;
-    cJSON *root =
-        api_json_parse(cut.rest, cut.rest_len, &cut, API_CODE_MALFORMED_JSON, "the request body", err);
+    cJSON *root = api_json_parse(cut.rest, cut.rest_len, &cut, API_CODE_MALFORMED_JSON,
+                                 "the request body", err);
     bool ok = false;
     if (!root)
         ok = false;

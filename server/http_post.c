@@ -106,8 +106,7 @@ static bool body_encoding(struct request *rq, struct MHD_Connection *conn, struc
     enum api_encoding enc;
     if (!api_encoding_parse(ce, &enc, err))
         return false;
-    if (enc != API_ENCODING_IDENTITY &&
-        !(rq->gz = api_gunzip_new(enc, rq->srv->cfg.max_body, err)))
+    if (enc != API_ENCODING_IDENTITY && !(rq->gz = api_gunzip_new(enc, rq->srv->cfg.max_body, err)))
         return false;
     return true;
 }
@@ -196,13 +195,13 @@ static bool charge(struct request *rq, size_t bytes)
     return false;
 }
 
-/* Appends to the one body buffer, grown geometrically from 64 KiB up to
+/* Appends to the one body buffer, grown geometrically from 16 KiB up to
  * the announced length (or --max-body when chunked). */
 static void append(struct request *rq, const char *data, size_t size)
 {
     size_t max = (rq->announced ? rq->announced : rq->srv->cfg.max_body) + 1;
     if (rq->len + size + 1 > rq->cap) {
-        size_t cap = rq->cap ? rq->cap : 65536;
+        size_t cap = rq->cap ? rq->cap : 16384;
         while (cap < rq->len + size + 1)
             cap *= 2;
         if (cap > max)

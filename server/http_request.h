@@ -40,12 +40,12 @@ struct request {
     enum api_body_kind kind;
     char *body;
     size_t len, cap, received;
-    size_t announced;           /* Content-Length; 0 when chunked */
-    size_t charged;             /* bytes of the memory budget the body holds */
-    bool body_failed;           /* body_err says why; answered at the end of the body */
+    size_t announced; /* Content-Length; 0 when chunked */
+    size_t charged;   /* bytes of the memory budget the body holds */
+    bool body_failed; /* body_err says why; answered at the end of the body */
     struct api_error body_err;
-    struct api_gunzip *gz;      /* Content-Encoding gzip or deflate: the decoder */
-    struct api_buf plain;       /* what gz decoded (multipart: the last piece) */
+    struct api_gunzip *gz; /* Content-Encoding gzip or deflate: the decoder */
+    struct api_buf plain;  /* what gz decoded (multipart: the last piece) */
     bool is_multipart;
     struct srv_multipart mp;
     struct api_part *query;

@@ -32,16 +32,16 @@ struct srv_job {
     bool watched, answered, client_gone;
     bool suspended, resume_pending; /* see resume() in job.c */
     struct MHD_Connection *conn;
-    int fd;                /* the connection's socket, polled for hang-up */
-    double deadline;       /* CLOCK_MONOTONIC seconds */
-    char instance[256];    /* the request path, for problem documents */
+    int fd;                    /* the connection's socket, polled for hang-up */
+    double deadline;           /* CLOCK_MONOTONIC seconds */
+    char instance[256];        /* the request path, for problem documents */
     struct srv_memory *memory; /* the budget (server/memory_budget.h), or NULL */
     size_t charged;            /* of it: the body's bytes, then the job's estimate */
     double memory_wait;        /* --memory-wait */
-    struct api_job in;     /* read by the worker only */
-    struct api_answer out; /* written by whoever answers */
-    bool gzip_answer;      /* the client accepts gzip: the worker compresses */
-    bool gzipped;          /* out.body is gzip-compressed */
+    struct api_job in;         /* read by the worker only */
+    struct api_answer out;     /* written by whoever answers */
+    bool gzip_answer;          /* the client accepts gzip: the worker compresses */
+    bool gzipped;              /* out.body is gzip-compressed */
 };
 
 /* The registry: the pool jobs run on, metrics, and the watcher thread. */

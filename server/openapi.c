@@ -80,13 +80,14 @@ static void post_parameters(struct api_buf *b)
     if (b->failed || b->len < 2 || b->data[b->len - 1] != ']')
         return;
     b->data[--b->len] = '\0';
-    api_buf_puts(b, ",{\"name\":\"Content-Encoding\",\"in\":\"header\",\"description\":"
-                    "\"The body's coding: gzip (or x-gzip), deflate (zlib) or identity; one coding. "
-                    "Another is 415; a body that does not decode 400 malformed_encoding; a decoded "
-                    "size over max_body 413.\",\"schema\":{\"type\":\"string\"}},"
-                    "{\"name\":\"Accept-Encoding\",\"in\":\"header\",\"description\":"
-                    "\"gzip (or *) with q > 0: the answer may come gzip-compressed.\","
-                    "\"schema\":{\"type\":\"string\"}}]");
+    api_buf_puts(b,
+                 ",{\"name\":\"Content-Encoding\",\"in\":\"header\",\"description\":"
+                 "\"The body's coding: gzip (or x-gzip), deflate (zlib) or identity; one coding. "
+                 "Another is 415; a body that does not decode 400 malformed_encoding; a decoded "
+                 "size over max_body 413.\",\"schema\":{\"type\":\"string\"}},"
+                 "{\"name\":\"Accept-Encoding\",\"in\":\"header\",\"description\":"
+                 "\"gzip (or *) with q > 0: the answer may come gzip-compressed.\","
+                 "\"schema\":{\"type\":\"string\"}}]");
 }
 
 /* Whether a media type is text (else its answers are bytes: format binary). */

@@ -49,8 +49,8 @@ static bool start(struct http_daemon *d, const char *const *args)
     return ok;
 }
 
-static long post(const struct http_daemon *d, const char *path, const char *ctype,
-                 const char *body, size_t len, struct http_resp *r)
+static long post(const struct http_daemon *d, const char *path, const char *ctype, const char *body,
+                 size_t len, struct http_resp *r)
 {
     struct http_req q = {.path = path, .content_type = ctype, .body = body, .len = len};
     http_do(d, &q, r);
@@ -71,8 +71,8 @@ static char *json_mesh(long n, size_t *len)
     char *s = malloc(cap);
     k += (size_t)snprintf(s + k, cap - k, "{\"mesh\":{\"vertices\":[");
     for (long i = 0; i < n; i++)
-        k += (size_t)snprintf(s + k, cap - k, "%s[0.%06ld1,0.%06ld2,0.%06ld3]", i ? "," : "", i,
-                              i, i);
+        k += (size_t)snprintf(s + k, cap - k, "%s[0.%06ld1,0.%06ld2,0.%06ld3]", i ? "," : "", i, i,
+                              i);
     k += (size_t)snprintf(s + k, cap - k, "],\"faces\":[");
     for (long i = 0; i < n; i++)
         k += (size_t)snprintf(s + k, cap - k, "%s[0,1,2]", i ? "," : "");
@@ -302,8 +302,7 @@ static void test_max_response_refuses_before_solving(void)
     if (!start(&d, small))
         return;
     st = post(&d, T "?grid=16x16", "model/obj", tiny, tiny_len, &r); /* 31 KB estimated */
-    CHECK(st == 413 && has_code(&r, "response_too_large"), "small: status %ld: %.200s", st,
-          r.body);
+    CHECK(st == 413 && has_code(&r, "response_too_large"), "small: status %ld: %.200s", st, r.body);
     http_resp_free(&r);
     http_daemon_stop(&d, 0, 10);
 }
@@ -374,8 +373,9 @@ static void test_gzip_multipart_body(void)
         return;
     struct api_buf mp, gz;
     api_buf_init(&mp);
-    api_buf_puts(&mp, "--XyZ\r\nContent-Disposition: form-data; name=\"mesh\"; filename=\"m.obj\"\r\n"
-                      "Content-Type: application/octet-stream\r\n\r\n");
+    api_buf_puts(&mp,
+                 "--XyZ\r\nContent-Disposition: form-data; name=\"mesh\"; filename=\"m.obj\"\r\n"
+                 "Content-Type: application/octet-stream\r\n\r\n");
     api_buf_append(&mp, tiny, tiny_len);
     api_buf_puts(&mp, "\r\n--XyZ\r\nContent-Disposition: form-data; name=\"grid\"\r\n\r\n4x4\r\n"
                       "--XyZ--\r\n");
@@ -394,8 +394,8 @@ static void test_gzip_answers(void)
     struct http_daemon d;
     if (!start(&d, NULL))
         return;
-    struct http_req q = {.path = T "?grid=32x32", .content_type = "model/obj", .body = tiny,
-                         .len = tiny_len};
+    struct http_req q = {
+        .path = T "?grid=32x32", .content_type = "model/obj", .body = tiny, .len = tiny_len};
     struct http_resp plain, gz;
     http_do(&d, &q, &plain);
     q.accept_gzip = true;
@@ -415,7 +415,9 @@ static void test_gzip_answers(void)
     http_resp_free(&gz);
     /* PNG stays as it is. */
     struct http_req png = {.path = T "?output=picture&format=png&picture_size=64",
-                           .content_type = "model/obj", .body = tiny, .len = tiny_len,
+                           .content_type = "model/obj",
+                           .body = tiny,
+                           .len = tiny_len,
                            .accept_gzip = true};
     http_do(&d, &png, &gz);
     CHECK(gz.status == 200 && gz.content_encoding[0] == '\0', "png: status %ld, '%s'", gz.status,

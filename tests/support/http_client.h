@@ -45,8 +45,8 @@ struct http_resp {
     char content_type[128];
     char retry_after[32];
     char allow[64];
-    double seconds;     /* total time */
-    long long uploaded; /* request body bytes curl sent */
+    double seconds;       /* total time */
+    long long uploaded;   /* request body bytes curl sent */
     long long downloaded; /* answer body bytes received (compressed, if it was) */
     char content_encoding[32];
     char vary[64];
@@ -68,10 +68,10 @@ struct http_req {
     const char *accept;
     const struct http_part *parts; /* multipart/form-data when nparts > 0 */
     int nparts;
-    bool chunked;    /* Transfer-Encoding: chunked instead of Content-Length */
+    bool chunked;                 /* Transfer-Encoding: chunked instead of Content-Length */
     const char *content_encoding; /* sent as Content-Encoding, or NULL */
-    bool accept_gzip; /* Accept-Encoding: gzip; curl decodes the answer */
-    long timeout_ms; /* 0: 60 s */
+    bool accept_gzip;             /* Accept-Encoding: gzip; curl decodes the answer */
+    long timeout_ms;              /* 0: 60 s */
 };
 
 void http_resp_free(struct http_resp *r);
