@@ -166,7 +166,7 @@ static bool run_steps(struct api_job *j, struct api_request *r, struct api_solut
     /* The limits first (api_solve checks them again: it is idempotent),
      * then the size of the answer and the memory of the job. */
     if (!ok || !api_output_check(j->format, r, err) || !api_request_finish(r, &j->limits, err) ||
-        !response_fits(api_answer_estimate(j->format, r), j->limits.max_response, true, err) ||
+        !response_fits(api_answer_estimate(j->format, r), j->max_response, true, err) ||
         (j->admit && !j->admit(j->admit_ctx, r, err)))
         return false;
     ok = api_solve(r, &j->limits, j->exec, s, err);
@@ -176,7 +176,7 @@ static bool run_steps(struct api_job *j, struct api_request *r, struct api_solut
         return false;
     api_buf_init(&a->body);
     if (!api_render(j->format, r, s, &a->body, err) ||
-        !response_fits(a->body.len, j->limits.max_response, false, err))
+        !response_fits(a->body.len, j->max_response, false, err))
         return false;
     a->status = 200;
     a->content_type = api_output_formats[j->format].media_type;

@@ -56,6 +56,7 @@ struct api_job {
     struct api_part *query; /* owned query parameters */
     int format;             /* api_output_negotiate()'s choice */
     struct api_limits limits;
+    size_t max_response;        /* bytes of the answer, 0 = unlimited */
     const struct ap_exec *exec; /* for the core's parallel steps, or NULL */
     const char *instance;       /* request path, for problem documents */
     /* Called once the request is read, before it is solved: the front

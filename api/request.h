@@ -17,7 +17,6 @@
 struct api_limits {
     long max_vertices;                /* 0 = unlimited */
     int max_grid_rows, max_grid_cols; /* 0 = unlimited */
-    size_t max_response;              /* bytes of the answer, 0 = unlimited */
 };
 
 struct api_request {

@@ -298,7 +298,7 @@ static struct srv_job *make_job(struct request *rq)
     j->in.limits.max_vertices = s->cfg.max_vertices;
     j->in.limits.max_grid_rows = s->cfg.max_grid[0];
     j->in.limits.max_grid_cols = s->cfg.max_grid[1];
-    j->in.limits.max_response = s->cfg.max_response;
+    j->in.max_response = s->cfg.max_response;
     j->in.admit = srv_job_admit;
     j->in.admit_ctx = j;
     j->memory = s->memory;
