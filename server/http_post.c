@@ -326,7 +326,9 @@ enum MHD_Result srv_post_end(struct request *rq, struct MHD_Connection *conn)
         api_buf_init(&rq->plain);
     }
     if (rq->is_multipart && !srv_multipart_end(&rq->mp))
-        return srv_send_problem(rq, conn, API_CODE_MALFORMED_MULTIPART, NULL, "%s", rq->mp.error);
+        return srv_send_problem(
+            rq, conn, rq->mp.nomem ? API_CODE_OUT_OF_MEMORY : API_CODE_MALFORMED_MULTIPART, NULL,
+            "%s", rq->mp.error);
     if (!rq->is_multipart && rq->len == 0)
         return srv_send_problem(rq, conn, API_CODE_MISSING_MESH, NULL, "the request body is empty");
     struct srv_job *j = make_job(rq);

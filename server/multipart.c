@@ -76,6 +76,7 @@ static enum MHD_Result iterate(void *cls, enum MHD_ValueKind kind, const char *k
 no_memory:
     snprintf(mp->error, sizeof mp->error, "out of memory decoding part '%s'", key);
     mp->failed = true;
+    mp->nomem = true;
     return MHD_NO;
 }
 

@@ -19,6 +19,7 @@ struct srv_multipart {
     struct api_part *current; /* the part being filled, the last one */
     int nparts;
     bool failed;
+    bool nomem;      /* failed for want of memory (503, not 400) */
     char error[200]; /* what went wrong, when failed */
 };
 

@@ -23,6 +23,14 @@
 #define T  "/v1/parameterize"
 #define MB (1024.0 * 1024.0)
 
+/* Under AddressSanitizer (make sanitize) the daemon's resident memory is
+ * its shadow and quarantine: the peaks are checked in plain builds only. */
+#if defined(__SANITIZE_ADDRESS__)
+#define RSS_CHECKED 0
+#else
+#define RSS_CHECKED 1
+#endif
+
 static char *tiny;
 static size_t tiny_len;
 
@@ -95,8 +103,9 @@ static void test_json_mesh_costs_few_times_its_body(void)
     long st = post(&d, T "?beta=x", "application/json", body, len, &r);
     double peak = proc_kb(&d, "VmHWM");
     CHECK(st == 400 && has_code(&r, "bad_parameter"), "status %ld: %.200s", st, r.body);
-    CHECK(peak - idle < 3.0 * (double)len, "a %.1f MB JSON body took %.1f MB (a cJSON tree: ~12x)",
-          (double)len / MB, (peak - idle) / MB);
+    CHECK(!RSS_CHECKED || peak - idle < 3.0 * (double)len,
+          "a %.1f MB JSON body took %.1f MB (a cJSON tree: ~12x)", (double)len / MB,
+          (peak - idle) / MB);
     http_resp_free(&r);
     free(body);
     http_daemon_stop(&d, 0, 10);
@@ -116,8 +125,8 @@ static void test_json_past_vertex_limit_is_refused_early(void)
     double peak = proc_kb(&d, "VmHWM");
     CHECK(st == 413 && has_code(&r, "too_many_vertices"), "status %ld: %.200s", st, r.body);
     /* The body is held; the mesh past 1000 vertices is never built. */
-    CHECK(peak - idle < 1.6 * (double)len, "a %.1f MB body over the limit took %.1f MB",
-          (double)len / MB, (peak - idle) / MB);
+    CHECK(!RSS_CHECKED || peak - idle < 1.6 * (double)len,
+          "a %.1f MB body over the limit took %.1f MB", (double)len / MB, (peak - idle) / MB);
     http_resp_free(&r);
     /* Faces count too: more triangles than a disk of 1000 vertices has. */
     size_t n = 0, cap = 3000 * 10 + 64;
@@ -274,8 +283,8 @@ static void test_announced_bodies_cost_nothing(void)
     CHECK(st == 200, "status %ld: %.200s", st, r.body);
     http_resp_free(&r);
     double peak = proc_kb(&d, "VmHWM");
-    CHECK(peak - idle < 32 * MB, "%d connections announcing 32 MB each took %.1f MB", CONNS,
-          (peak - idle) / MB);
+    CHECK(!RSS_CHECKED || peak - idle < 32 * MB,
+          "%d connections announcing 32 MB each took %.1f MB", CONNS, (peak - idle) / MB);
     for (int i = 0; i < CONNS; i++)
         if (fds[i] >= 0)
             close(fds[i]);
@@ -294,7 +303,7 @@ static void test_max_response_refuses_before_solving(void)
     struct http_resp r;
     long st = post(&d, T, "application/json", doc, sizeof doc - 1, &r);
     CHECK(st == 413 && has_code(&r, "response_too_large"), "status %ld: %.200s", st, r.body);
-    CHECK(proc_kb(&d, "VmHWM") - idle < 16 * MB, "the refusal took %.1f MB",
+    CHECK(!RSS_CHECKED || proc_kb(&d, "VmHWM") - idle < 16 * MB, "the refusal took %.1f MB",
           (proc_kb(&d, "VmHWM") - idle) / MB);
     http_resp_free(&r);
     http_daemon_stop(&d, 0, 10);
@@ -358,7 +367,7 @@ static void test_gzip_request_bodies(void)
     double idle = proc_kb(&d, "VmHWM");
     st = post_gz(&d, "model/obj", "gzip", gz.data, gz.len, &r);
     CHECK(st == 413 && has_code(&r, "body_too_large"), "bomb: status %ld: %.200s", st, r.body);
-    CHECK(proc_kb(&d, "VmHWM") - idle < 16 * MB, "the bomb took %.1f MB",
+    CHECK(!RSS_CHECKED || proc_kb(&d, "VmHWM") - idle < 16 * MB, "the bomb took %.1f MB",
           (proc_kb(&d, "VmHWM") - idle) / MB);
     http_resp_free(&r);
     api_buf_free(&gz);
