@@ -98,7 +98,15 @@ static bool syntax_error(struct scan *s)
  * starts there (malformed_json_mesh), false if no JSON value does. */
 static bool value_starts(const struct scan *s)
 {
-    return s->p < s->end && strchr("\"{[tfn-0123456789", *s->p);
+    static const char *const literals[] = {"true", "false", "null"};
+    if (s->p >= s->end)
+        return false;
+    for (int k = 0; k < 3; k++)
+        if (*s->p == literals[k][0]) {
+            size_t n = strlen(literals[k]);
+            return (size_t)(s->end - s->p) >= n && !memcmp(s->p, literals[k], n);
+        }
+    return *s->p != '\0' && strchr("\"{[-0123456789", *s->p) != NULL;
 }
 
 /* A JSON number (RFC 8259 §6) into *x, as strtod reads it. */
@@ -254,8 +262,68 @@ static bool face_entry(struct scan *s, long i, struct api_mesh_builder *b, struc
     return api_builder_polygon(b, fb->poly, n) || builder_error(s, b, "faces", i);
 }
 
-/* The array at s->p ('[') of vertices or faces, appended to b. False only
- * with s->failed. */
+#define NOT_DIR "directions[%ld] is neither [x, y, z] nor null"
+
+static bool read_direction(struct scan *s, long i, double v[3])
+{
+    s->p++; /* '[' */
+    for (int k = 0; k < 3; k++) {
+        ws(s);
+        if (s->p < s->end && (*s->p == '-' || is_digit(*s->p))) {
+            if (!read_number(s, &v[k]))
+                return syntax_error(s);
+        } else {
+            return value_starts(s) || at(s, ']')
+                       ? FAIL(s, API_CODE_MALFORMED_DIRECTIONS, NOT_DIR, i)
+                       : syntax_error(s);
+        }
+        ws(s);
+        if (!at(s, k == 2 ? ']' : ','))
+            return at(s, ',') || at(s, ']') ? FAIL(s, API_CODE_MALFORMED_DIRECTIONS, NOT_DIR, i)
+                                            : syntax_error(s);
+        s->p++;
+    }
+    return true;
+}
+
+static bool direction_entry(struct scan *s, long i)
+{
+    struct api_json_cut *c = s->c;
+    if (s->max_vertices > 0 && i >= 2 * s->max_vertices)
+        return FAIL(s, API_CODE_DIRECTIONS_COUNT,
+                    "directions has more than %ld entries; a mesh of at most %ld vertices (the "
+                    "limit) has fewer faces",
+                    2 * s->max_vertices, s->max_vertices);
+    if (!api_grow((void **)&c->dirs, &c->dirs_cap, (size_t)i + 1, 3 * sizeof *c->dirs) ||
+        !api_grow((void **)&c->given, &c->given_cap, (size_t)i + 1, 1))
+        return FAIL(s, API_CODE_OUT_OF_MEMORY, "out of memory reading directions[%ld]", i);
+    double *v = c->dirs + 3 * i;
+    v[0] = v[1] = v[2] = 0;
+    c->given[i] = 0;
+    c->ndirs = (size_t)i + 1;
+    if (s->end - s->p >= 4 && !memcmp(s->p, "null", 4)) {
+        s->p += 4;
+        return true;
+    }
+    if (!at(s, '['))
+        return value_starts(s) ? FAIL(s, API_CODE_MALFORMED_DIRECTIONS, NOT_DIR, i)
+                               : syntax_error(s);
+    c->given[i] = 1;
+    return read_direction(s, i, v);
+}
+
+static bool entry(struct scan *s, unsigned what, long i, struct api_mesh_builder *b,
+                  struct face_buf *fb)
+{
+    if (what == API_CUT_VERTICES)
+        return vertex_entry(s, i, b);
+    if (what == API_CUT_FACES)
+        return face_entry(s, i, b, fb);
+    return direction_entry(s, i);
+}
+
+/* The array at s->p ('[') of vertices, faces (appended to b) or
+ * directions. False only with s->failed. */
 static bool read_array(struct scan *s, unsigned what, struct api_mesh_builder *b)
 {
     struct face_buf fb = {NULL, 0};
@@ -267,7 +335,7 @@ static bool read_array(struct scan *s, unsigned what, struct api_mesh_builder *b
         return true;
     }
     for (long i = 0; ok; i++) {
-        ok = what == API_CUT_VERTICES ? vertex_entry(s, i, b) : face_entry(s, i, b, &fb);
+        ok = entry(s, what, i, b, &fb);
         ws(s);
         if (ok && at(s, ',')) {
             s->p++;
@@ -289,7 +357,9 @@ static bool cut_array(struct scan *s, int place, unsigned what)
     const char *start = s->p;
     if (c->cut[place] & what)
         return FAIL(s, API_CODE_MALFORMED_JSON, "member \"%s\" appears twice in an object",
-                    what == API_CUT_VERTICES ? "vertices" : "faces");
+                    what == API_CUT_VERTICES ? "vertices"
+                    : what == API_CUT_FACES  ? "faces"
+                                             : "directions");
     if (!read_array(s, what, &c->mesh[place]))
         return false;
     c->cut[place] |= what;
@@ -299,7 +369,7 @@ static bool cut_array(struct scan *s, int place, unsigned what)
     return true;
 }
 
-#define MEMBER_MESH 4u
+#define MEMBER_MESH 8u
 
 static unsigned member_kind(const char *key, size_t n, int place)
 {
@@ -309,7 +379,19 @@ static unsigned member_kind(const char *key, size_t n, int place)
         return API_CUT_FACES;
     if (place == API_CUT_ROOT && n == 4 && !memcmp(key, "mesh", 4))
         return MEMBER_MESH;
+    if (place == API_CUT_ROOT && n == 10 && !memcmp(key, "directions", 10))
+        return API_CUT_DIRECTIONS;
     return 0;
+}
+
+/* Whether the array at s->p is the dense directions form: its first
+ * entry [x, y, z] or null. */
+static bool dense(const struct scan *s)
+{
+    const char *q = s->p + 1;
+    while (q < s->end && (unsigned char)*q <= 32)
+        q++;
+    return q < s->end && (*q == '[' || *q == 'n');
 }
 
 /* The members of the object after s->p ('{' read). False when the
@@ -338,6 +420,8 @@ static bool scan_object(struct scan *s, int place)
             s->p++;
             ok = scan_object(s, API_CUT_MESH);
         } else if ((kind == API_CUT_VERTICES || kind == API_CUT_FACES) && at(s, '[')) {
+            ok = cut_array(s, place, kind);
+        } else if (kind == API_CUT_DIRECTIONS && at(s, '[') && dense(s)) {
             ok = cut_array(s, place, kind);
         } else {
             ok = skip_value(s);
@@ -412,6 +496,8 @@ bool api_json_cut(const char *text, size_t len, long max_vertices, struct api_js
 void api_json_cut_free(struct api_json_cut *c)
 {
     free(c->owned);
+    free(c->dirs);
+    free(c->given);
     api_builder_free(&c->mesh[0]);
     api_builder_free(&c->mesh[1]);
     memset(c, 0, sizeof *c);

@@ -6,7 +6,11 @@
  * and of its "mesh" object as it meets them (numbers with api_scan_double,
  * the counts held to the limit while they grow), and leaves the rest of the
  * document, each array it read replaced by [], to cJSON. A mesh then costs
- * its arrays (24 bytes a vertex, 12 a triangle: less than its text).
+ * its arrays (24 bytes a vertex, 12 a triangle: less than its text). The
+ * root's "directions" array is read the same way when it is the dense form
+ * (its first entry [x, y, z] or null; the {"face", "vector"} form and []
+ * stay with cJSON), with the errors of api/directions_sparse.c; more
+ * entries than 2 * max_vertices is directions_count at once.
  *
  * Only arrays whose member name is written plainly are read here; anything
  * else (an escaped name, a value that is not an array, a document the scan
@@ -29,9 +33,10 @@
 
 /* Where an array was read from: {"vertices": ...} or {"mesh": {"vertices": ...}}. */
 enum api_cut_place { API_CUT_ROOT = 0, API_CUT_MESH = 1 };
-#define API_CUT_VERTICES 1u
-#define API_CUT_FACES    2u
-#define API_CUT_MAX      4 /* two arrays in two places; a duplicate is refused */
+#define API_CUT_VERTICES   1u
+#define API_CUT_FACES      2u
+#define API_CUT_DIRECTIONS 4u /* the root's "directions", [x, y, z] or null per face */
+#define API_CUT_MAX        5  /* two arrays in two places, and the directions; no duplicate */
 
 struct api_json_cut {
     const char *rest; /* the document for cJSON: the text, or owned below */
@@ -39,7 +44,10 @@ struct api_json_cut {
     char *owned;
     struct api_mesh_builder mesh[2]; /* what was read, per place */
     unsigned cut[2];                 /* API_CUT_* bits per place */
-    int ncuts;                       /* to map offsets in rest back to the text */
+    double *dirs;                    /* API_CUT_DIRECTIONS: 3 per entry, 0 for null */
+    unsigned char *given;            /* 1 per entry: 0 for null */
+    size_t ndirs, dirs_cap, given_cap;
+    int ncuts; /* to map offsets in rest back to the text */
     size_t rest_at[API_CUT_MAX], removed[API_CUT_MAX];
 };
 

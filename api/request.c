@@ -38,6 +38,7 @@ static void drop_directions(struct api_request *r)
     r->directions = NULL;
     free(r->given);
     r->given = NULL;
+    r->directions_count = 0;
     struct api_value *v = &r->value[API_P_DIRECTIONS];
     free(v->text);
     v->text = NULL;
@@ -100,11 +101,31 @@ static bool json_mesh(struct api_request *r, const cJSON *jm, const cJSON *jo,
     return true;
 }
 
-static bool json_directions(struct api_request *r, const cJSON *jd, struct api_error *err)
+/* The dense array api_json_cut read (jd is its [] then). */
+static bool cut_directions(struct api_request *r, struct api_json_cut *cut, struct api_error *err)
+{
+    long n = (long)cut->ndirs;
+    if (r->have_mesh && n != r->mesh.nf)
+        return api_fail(err, API_CODE_DIRECTIONS_COUNT,
+                        "directions has %ld entries, the mesh has %d faces (one per face, null "
+                        "for none)",
+                        n, r->mesh.nf);
+    r->directions = cut->dirs;
+    r->given = cut->given;
+    cut->dirs = NULL;
+    cut->given = NULL;
+    r->directions_count = r->have_mesh ? 0 : n;
+    return true;
+}
+
+static bool json_directions(struct api_request *r, const cJSON *jd, struct api_json_cut *cut,
+                            struct api_error *err)
 {
     drop_directions(r);
     if (cJSON_IsNull(jd))
         return true;
+    if (cut->cut[API_CUT_ROOT] & API_CUT_DIRECTIONS)
+        return cut_directions(r, cut, err);
     if (r->have_mesh)
         return api_directions_sparse_from_cjson(jd, "directions", r->mesh.nf, &r->directions,
                                                 &r->given, err);
@@ -147,7 +168,7 @@ static bool json_members(struct api_request *r, const cJSON *root, struct api_js
     }
     if ((jm || jo) && !json_mesh(r, jm, jo, cut, err))
         return false;
-    return !jd || json_directions(r, jd, err);
+    return !jd || json_directions(r, jd, cut, err);
 }
 
 bool api_request_from_json(struct api_request *r, const char *body, size_t len,
@@ -241,6 +262,11 @@ bool api_request_finish(struct api_request *r, const struct api_limits *lim, str
     if (r->value[API_P_FIELD].set && (d->set || r->directions))
         return api_fail(err, API_CODE_BAD_PARAMETER,
                         "give either directions or field (a generator), not both");
+    if (r->directions_count && r->directions_count != r->mesh.nf)
+        return api_fail(err, API_CODE_DIRECTIONS_COUNT,
+                        "directions has %ld entries, the mesh has %d faces (one per face, null "
+                        "for none)",
+                        r->directions_count, r->mesh.nf);
     if (d->text) {
         double *h = NULL;
         unsigned char *given = NULL;

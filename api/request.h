@@ -27,6 +27,8 @@ struct api_request {
     struct api_value value[API_P_COUNT]; /* per parameter row */
     struct ap_options opts;              /* built by api_request_finish() */
     long max_vertices; /* 0: none; JSON meshes are refused as soon as they pass it */
+    long
+        directions_count; /* entries of directions read before the mesh (0: none), checked at finish */
 };
 
 void api_request_init(struct api_request *r);

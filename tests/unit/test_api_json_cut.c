@@ -139,7 +139,58 @@ static void test_request_document_reads_alike(void)
     api_request_free(&r);
 }
 
+static void test_dense_directions_are_cut(void)
+{
+    const char *mesh = "\"mesh\":{\"vertices\":[[0,0,0],[1,0,0],[1,1,0],[0,1,0],[0.5,0.5,0.2]],"
+                       "\"faces\":[[0,1,4],[1,2,4],[2,3,4],[3,0,4]]}";
+    char doc[1024];
+    struct api_request r;
+    struct api_error e;
+    snprintf(doc, sizeof doc, "{\"directions\":[[1,0,0],null,[0,1,0.5],[1,1,0]],%s}", mesh);
+    api_request_init(&r);
+    bool ok = api_request_from_json(&r, doc, strlen(doc), &e);
+    CHECK(ok, "%s: %s", api_error_code(&e), e.detail);
+    CHECK(ok && r.directions && r.given && r.given[0] && !r.given[1] && r.given[3] &&
+              r.directions[6] == 0 && r.directions[8] == 0.5 && r.directions[3] == 0,
+          "the directions were not read as given");
+    api_request_free(&r);
+    static const struct {
+        const char *dirs, *code;
+    } bad[] = {
+        {"[[1,0,0],null,[0,1,0]]", "directions_count"},
+        {"[[1,0,0],null,[0,1],[1,1,0]]", "malformed_directions"},
+        {"[[1,0,0],null,[0,1,0,1],[1,1,0]]", "malformed_directions"},
+        {"[[1,0,0],null,\"x\",[1,1,0]]", "malformed_directions"},
+        {"[[1,0,0],null,[0,\"1\",0],[1,1,0]]", "malformed_directions"},
+        {"[[1,0,0],nul,[0,1,0],[1,1,0]]", "malformed_json"},
+        {"[[1,0,0],null,[0,1,0] [1,1,0]]", "malformed_json"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        snprintf(doc, sizeof doc, "{%s,\"directions\":%s}", mesh, bad[i].dirs);
+        api_request_init(&r);
+        ok = api_request_from_json(&r, doc, strlen(doc), &e);
+        CHECK(!ok && !strcmp(api_error_code(&e), bad[i].code), "%s: %s, expected %s", bad[i].dirs,
+              ok ? "accepted" : api_error_code(&e), bad[i].code);
+        api_request_free(&r);
+    }
+    /* Before the mesh (a multipart params part): the count is checked at finish. */
+    api_request_init(&r);
+    snprintf(doc, sizeof doc, "{\"directions\":[[1,0,0],[0,1,0]]}");
+    CHECK(api_request_from_json(&r, doc, strlen(doc), &e), "params: %s", e.detail);
+    snprintf(doc, sizeof doc, "{%s}", mesh);
+    struct api_mesh m;
+    CHECK(api_mesh_read_json(doc, strlen(doc), &m, &e), "mesh: %s", e.detail);
+    api_mesh_free(&r.mesh);
+    r.mesh = m;
+    r.have_mesh = true;
+    CHECK(!api_request_finish(&r, NULL, &e) && !strcmp(api_error_code(&e), "directions_count"),
+          "finish: %s", api_error_code(&e));
+    api_request_free(&r);
+}
+
 static const struct test_case cases[] = {
+    {"dense directions are read without cJSON, with the same errors",
+     test_dense_directions_are_cut},
     {"the cut reads the mesh cJSON reads", test_cut_reads_as_cjson_does},
     {"malformed arrays: malformed_json or malformed_json_mesh", test_malformed_arrays_are_refused},
     {"--max-vertices stops the reading of vertices and faces", test_limit_stops_the_reading},
