@@ -173,6 +173,9 @@ static void body_fail(struct request *rq, const struct api_error *err)
     srv_multipart_free(&rq->mp);
     api_gunzip_free(rq->gz);
     rq->gz = NULL;
+    if (rq->charged)
+        srv_memory_give(rq->srv->memory, rq->charged);
+    rq->charged = 0;
 }
 
 /* Takes budget so that the body holds `bytes` in all; false with the body
