@@ -161,6 +161,7 @@ int main(int argc, char **argv)
         _exit(0);
     }
     srv_jobs_free(s.jobs);
+    srv_memory_free(s.memory);
     srv_metrics_free(s.metrics);
     free(s.openapi);
     srv_log_event("stopped");
