@@ -98,6 +98,10 @@ static const struct entry api_table[API_CODE_COUNT] = {
                                     "the request headers are over the limit"},
     [API_CODE_HTTP_VERSION] = {505, "http_version_not_supported",
                                "the HTTP version is not supported"},
+    [API_CODE_JOB_TOO_LARGE] = {413, "job_too_large",
+                                "the job needs more memory than the service may use"},
+    [API_CODE_RESPONSE_TOO_LARGE] = {413, "response_too_large",
+                                     "the answer would be larger than the limit"},
 };
 
 bool api_fail(struct api_error *err, enum api_code code, const char *fmt, ...)

@@ -44,6 +44,8 @@ enum api_code {
     API_CODE_URI_TOO_LONG,         /* 414: the URL or its query is over the limit */
     API_CODE_HEADERS_TOO_LARGE,    /* 431 */
     API_CODE_HTTP_VERSION,         /* 505 */
+    API_CODE_JOB_TOO_LARGE,        /* 413: its estimated peak is over --max-memory */
+    API_CODE_RESPONSE_TOO_LARGE,   /* 413: the answer would pass --max-response */
     API_CODE_COUNT
 };
 

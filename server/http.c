@@ -135,8 +135,7 @@ static enum MHD_Result access_handler(void *cls, struct MHD_Connection *conn, co
             *upload_data_size = 0;
             /* A chunked body past --max-body is read on (to answer 413 at
              * its end) only so far: a chunk size of 2^64-1 never ends. */
-            if (rq->too_large && rq->received > s->cfg.max_body &&
-                rq->received - s->cfg.max_body > DISCARD_MAX)
+            if (rq->received > s->cfg.max_body && rq->received - s->cfg.max_body > DISCARD_MAX)
                 return MHD_NO;
             return MHD_YES;
         }
@@ -169,8 +168,7 @@ static void request_completed(void *cls, struct MHD_Connection *conn, void **con
     srv_log_request(rq->method, rq->path, status, rq->bytes, (srv_now() - rq->t0) * 1000,
                     rq->vertices);
     srv_job_release(rq->job);
-    free(rq->body);
-    srv_multipart_free(&rq->mp);
+    srv_post_free(rq);
     api_parts_free(rq->query);
     if (rq->counted_solve)
         atomic_fetch_sub(&s->solves_in_flight, 1);

@@ -13,6 +13,7 @@
 #include "server/config.h"
 #include "server/conn_guard.h"
 #include "server/job.h"
+#include "server/memory_budget.h"
 #include "server/metrics.h"
 #include "server/worker_pool.h"
 
@@ -21,6 +22,7 @@ struct srv_server {
     struct srv_pool *pool;
     struct srv_metrics *metrics;
     struct srv_jobs *jobs;
+    struct srv_memory *memory; /* --max-memory (server/memory_budget.h) */
     struct MHD_Daemon *mhd;
     struct srv_guard *guard;     /* connection caps and deadlines (conn_guard.h) */
     bool quiesced;               /* MHD_quiesce_daemon done, listen socket closed */
