@@ -224,11 +224,12 @@ static bool read_face(struct scan *s, long i, int **poly, size_t *cap, size_t *n
         double x;
         if (!element(s, &x, true, i, (long)*n))
             return false;
-        if (!(x == floor(x)) || x < INT_MIN || x > INT_MAX)
+        if (!isfinite(x) || x != floor(x))
             return FAIL(s, NOT_A_MESH, "mesh.faces[%ld][%ld] is not an integer", i, (long)*n);
         if (!api_grow((void **)poly, cap, *n + 1, sizeof **poly))
             return FAIL(s, API_CODE_OUT_OF_MEMORY, "out of memory reading mesh.faces[%ld]", i);
-        (*poly)[(*n)++] = (int)x;
+        /* past an int: out of range either way, the core names it */
+        (*poly)[(*n)++] = x > INT_MAX ? INT_MAX : x < INT_MIN ? INT_MIN : (int)x;
         ws(s);
         if (at(s, ',')) {
             s->p++;

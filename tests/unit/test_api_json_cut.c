@@ -69,7 +69,7 @@ static void test_malformed_arrays_are_refused(void)
         {"{\"vertices\":[5],\"faces\":[]}", "malformed_json_mesh"},
         {"{\"vertices\":[[0,0,0]],\"faces\":[[0,1]]}", "malformed_json_mesh"},
         {"{\"vertices\":[[0,0,0]],\"faces\":[[0,1,2.5]]}", "malformed_json_mesh"},
-        {"{\"vertices\":[[0,0,0]],\"faces\":[[0,1,3e9]]}", "malformed_json_mesh"},
+        {"{\"vertices\":[[0,0,0]],\"faces\":[[0,1,-0.5]]}", "malformed_json_mesh"},
         {"{\"vertices\":[[0,0,0]],\"faces\":[{}]}", "malformed_json_mesh"},
         {"{\"vertices\":[[0,0,0]],\"faces\":[[0,1,null]]}", "malformed_json_mesh"},
         {"{\"vertices\":[[0,0,01]],\"faces\":[]}", "malformed_json"},
