@@ -23,30 +23,38 @@ RUN make -j"$(nproc)" BUILD=/src/build \
 # -------------------------------------------------------------- runtime stage
 FROM debian:12-slim
 
-# Runtime libraries only (Debian 12 package names):
+# Runtime libraries only (Debian 12 package names), every library
+# `ldd build/anisoparamd` lists (the rest come with these or with the base):
 #   libmicrohttpd12                          HTTP server (pulls libgnutls30)
 #   libcjson1                                JSON
+#   libcairo2                                the svg and png pictures (api/picture*.c;
+#                                            pulls pixman, fontconfig, freetype, libpng)
 #   zlib1g                                   gzip request/response bodies (api/gzip.c);
 #                                            already in debian:12-slim, listed to be explicit
-#   libumfpack5 libklu1 libbtf1 libamd2 libcolamd2 libsuitesparseconfig5
-#                                            sparse LU (UMFPACK pulls libcholmod3 & co.)
-#   libopenblas0-pthread                     BLAS/LAPACK behind UMFPACK (provides libblas.so.3)
+#   libcholmod3 libumfpack5 libklu1 libbtf1 libamd2 libcolamd2 libsuitesparseconfig5
+#                                            SuiteSparse: sparse Cholesky and LU
+#   libopenblas0-pthread                     BLAS/LAPACK behind them (provides libblas.so.3)
 #   busybox                                  `busybox wget` for the HEALTHCHECK (0.8 MB; curl
 #                                            would bring libcurl and a dozen libraries)
 # The web viewer (GET /) and three.js are embedded in anisoparamd at build
 # time (libjs-three is a build-stage package only), so nothing more here.
+# The layer cleans up after itself (apt-get clean: the downloaded .debs in
+# /var/cache/apt; the package lists): the official debian images do that with
+# an apt hook, other bases do not, and the image must not depend on it.
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-        libmicrohttpd12 libcjson1 zlib1g \
-        libumfpack5 libklu1 libbtf1 libamd2 libcolamd2 libsuitesparseconfig5 \
+        libmicrohttpd12 libcjson1 libcairo2 zlib1g \
+        libcholmod3 libumfpack5 libklu1 libbtf1 libamd2 libcolamd2 libsuitesparseconfig5 \
         libopenblas0-pthread \
         busybox \
- && rm -rf /var/lib/apt/lists/* \
+ && apt-get clean \
+ && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin \
  && groupadd --gid 10001 anisoparam \
  && useradd --uid 10001 --gid 10001 --no-create-home --home-dir /nonexistent \
         --shell /usr/sbin/nologin anisoparam
 
 COPY --from=build /src/build/anisoparamd /src/build/anisoparam /usr/local/bin/
+COPY docker/healthcheck.sh /usr/local/bin/anisoparam-healthcheck
 COPY examples/ /usr/share/anisoparam/examples/
 
 # Inside a container the service must listen on every interface; the other
@@ -56,7 +64,7 @@ ENV ANISOPARAM_BIND=0.0.0.0 \
     ANISOPARAM_PORT=8080
 
 # Huge pages for malloc (about twice as fast on large patches; see
-# api/process_tuning.c). Set here, the binaries need not re-execute themselves
+# platform/process_tuning.c). Set here, the binaries need not re-execute themselves
 # at start-up to set it.
 ENV GLIBC_TUNABLES=glibc.malloc.hugetlb=1
 
@@ -70,7 +78,10 @@ EXPOSE 8080
 # `docker stop` a longer timeout than the grace: docker stop -t 40.
 STOPSIGNAL SIGTERM
 
-HEALTHCHECK --interval=15s --timeout=3s --start-period=5s --retries=3 \
-    CMD busybox wget -q -O /dev/null "http://127.0.0.1:${ANISOPARAM_PORT:-8080}/livez" || exit 1
+# GET /livez on the address and port the daemon really listens on: the
+# script reads ANISOPARAM_BIND/ANISOPARAM_PORT and then --bind/--port from the
+# daemon's command line, as the daemon does (docker/healthcheck.sh).
+HEALTHCHECK --interval=15s --timeout=5s --start-period=5s --retries=3 \
+    CMD ["/bin/sh", "/usr/local/bin/anisoparam-healthcheck"]
 
 ENTRYPOINT ["/usr/local/bin/anisoparamd"]

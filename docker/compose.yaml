@@ -5,10 +5,29 @@
 #        'http://localhost:8080/v1/parameterize?beta=30' | head -c 300
 #   docker compose -f docker/compose.yaml down
 #
-# The replicas are three named services (not deploy.replicas) so that
-# docker/nginx.conf can list them by name; scale out by adding a service here
-# and a server line there. Only nginx publishes a port (ANISOPARAM_HTTP_PORT,
-# default 8080); the replicas are reachable only on the compose network.
+# The replicas are three services with fixed addresses on their own network
+# (172.29.80.11-13), and docker/nginx.conf lists those addresses, not names:
+# nginx 1.22 (Debian 12) and 1.26 resolve an upstream's server names once, at
+# start, and refuse to start when one does not resolve, which a stopped
+# container's name does not. With addresses nginx starts and serves while any
+# replica is down, and its upstream keeps least_conn, keepalive and failure
+# counts shared by its workers (`zone`). Scale out by adding a service here
+# with the next address and a server line there. If 172.29.80.0/24 is taken
+# on your hosts, change it in both files. Only nginx publishes a port
+# (ANISOPARAM_HTTP_PORT, default 8080); the replicas are reachable only on the
+# compose network.
+#
+# Memory: each replica runs ANISOPARAM_WORKERS=2 jobs at a time. Measured
+# peaks (anisoparamd, an OBJ body, a 256x256 grid; tests/bench/gen_mesh.c
+# disks): 100k vertices 0.11 GB, 1M vertices 0.95 GB (beta 0) to 1.02 GB
+# (beta 30 with a field); two 1M jobs at once 1.86 GB. The 3 GB limit holds two
+# 1M-vertex jobs plus about 1 GB of bodies being received and the daemon's own
+# few MB. anisoparamd --max-memory defaults to this limit (the cgroup's), so
+# the daemon queues or refuses (503/413) what would not fit instead of being
+# OOM-killed; raise the limit with the workers (about 1.1 GB per worker for
+# 1M-vertex patches, the largest you expect: ANISOPARAM_MAX_VERTICES).
+# CPUs: at most 2, what a small host has (a larger `cpus` fails to start
+# there); 2 workers use them.
 
 name: anisoparam
 
@@ -39,12 +58,30 @@ x-anisoparamd: &anisoparamd
       limits:
         cpus: "2"
         memory: 3g
-  # The image's HEALTHCHECK (GET /livez) applies; nginx waits for it below.
+  # The image's HEALTHCHECK applies (GET /livez on ANISOPARAM_BIND/PORT).
+
+networks:
+  anisoparam:
+    ipam:
+      config:
+        - subnet: 172.29.80.0/24
 
 services:
-  anisoparamd-1: *anisoparamd
-  anisoparamd-2: *anisoparamd
-  anisoparamd-3: *anisoparamd
+  anisoparamd-1:
+    <<: *anisoparamd
+    networks:
+      anisoparam:
+        ipv4_address: 172.29.80.11
+  anisoparamd-2:
+    <<: *anisoparamd
+    networks:
+      anisoparam:
+        ipv4_address: 172.29.80.12
+  anisoparamd-3:
+    <<: *anisoparamd
+    networks:
+      anisoparam:
+        ipv4_address: 172.29.80.13
 
   nginx:
     image: nginx:1.26
@@ -55,11 +92,14 @@ services:
       - ./nginx.conf:/etc/nginx/nginx.conf:ro
     ports:
       - "${ANISOPARAM_HTTP_PORT:-8080}:8080"
+    networks:
+      anisoparam:
+        ipv4_address: 172.29.80.10
+    # Started after the replicas, but not held back by one that is down or
+    # unhealthy: nginx leaves a replica it cannot reach out and sends the
+    # requests to the others (docker/nginx.conf).
     depends_on:
-      anisoparamd-1:
-        condition: service_healthy
-      anisoparamd-2:
-        condition: service_healthy
-      anisoparamd-3:
-        condition: service_healthy
+      - anisoparamd-1
+      - anisoparamd-2
+      - anisoparamd-3
     restart: unless-stopped

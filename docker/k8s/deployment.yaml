@@ -21,7 +21,9 @@ metadata:
     app.kubernetes.io/name: anisoparamd
     app.kubernetes.io/part-of: anisoparam
 spec:
-  replicas: 3
+  # No `replicas:` here: the HorizontalPodAutoscaler (hpa.yaml) owns the
+  # count (2 to 10). A replicas field would reset it to that number on every
+  # `kubectl apply`, and fight the autoscaler.
   revisionHistoryLimit: 5
   selector:
     matchLabels:
@@ -76,12 +78,18 @@ spec:
             - name: ANISOPARAM_LOG_FORMAT
               value: json
           resources:
-            # A 1M-vertex patch needs up to about 3 GB while it is solved;
-            # small patches need a few MB. Size the limit for the largest
-            # patch you accept (ANISOPARAM_MAX_VERTICES).
+            # Two jobs at a time (ANISOPARAM_WORKERS=2, one per CPU of the
+            # limit). Measured peaks of one job (anisoparamd, OBJ body, 256x256
+            # grid): 100k vertices 0.11 GB, 1M vertices 0.95-1.02 GB; two 1M jobs
+            # at once 1.86 GB. 3Gi holds two 1M-vertex jobs plus about 1 GB of
+            # bodies being received. anisoparamd --max-memory defaults to this
+            # limit (the cgroup's): what would not fit waits or is refused
+            # (503/413), it is not OOM-killed. Raise it with the workers (about
+            # 1.1 GB per worker for 1M-vertex patches, ANISOPARAM_MAX_VERTICES).
+            # The request is one such job: what a pod needs to be useful.
             requests:
               cpu: "1"
-              memory: 512Mi
+              memory: 1200Mi
             limits:
               cpu: "2"
               memory: 3Gi

@@ -11,7 +11,9 @@
 #      drains (answers what it had, exits 0) and nginx sends the rest elsewhere;
 #   4. when every replica left is full, the client gets 503 + Retry-After
 #      (passed through from a daemon, or nginx's own), never another error,
-#      and the service is live again afterwards.
+#      and the service is live again afterwards;
+#   5. nginx restarted while a replica is down starts, and the other
+#      replicas serve every request.
 # Runs in a private network namespace (unshare -n) when it can, so that
 # nginx.conf's own `listen 8080` is used as it is and nothing collides with
 # other servers on this machine; otherwise the listen port is rewritten too.
@@ -243,10 +245,19 @@ check "$([ "$o503" -gt 0 ] && [ "$oother" -eq 0 ] && [ "$ra" -eq "$o503" ] && [ 
     "all full: $o200 x 200, $o503 x 503 + Retry-After + problem+json ($ra), $oother other, in $OVER_SECS s"
 check "$([ "$fromd" -gt 0 ]; echo $?)" \
     "a daemon's own 503 reaches the client through nginx ($fromd of $o503; the rest are nginx's, once it had marked every replica failed)"
-# nginx leaves a failed replica out for fail_timeout (5 s); then all serve again.
-sleep 5.5
-s=$(curl -s -o /dev/null -w '%{http_code}' --max-time 60 -H 'Content-Type: model/obj' \
-    --data-binary @"$MESH" "$URL/v1/parameterize")
+# nginx leaves a failed replica out for fail_timeout (5 s, counted in whole
+# seconds, so up to 6 s), then lets one request through to it and the rest
+# only once that one has succeeded. The overload marked every replica failed
+# (in the upstream's shared zone: for every nginx worker), so wait until a
+# request is answered 200 again: from then on a replica is live and a burst
+# is served by it while the others get their one trial request each.
+s=""
+for _ in $(seq 1 30); do
+    s=$(curl -s -o /dev/null -w '%{http_code}' --max-time 60 -H 'Content-Type: model/obj' \
+        --data-binary @"$MESH" "$URL/v1/parameterize")
+    [ "$s" = 200 ] && break
+    sleep 0.5
+done
 check "$([ "$s" = 200 ]; echo $?)" "after the overload the service answers 200 again"
 base=()
 for i in $(seq 1 $NREP); do
@@ -348,6 +359,45 @@ ng=$(awk '/POST \/v1\/parameterize/ && / 200 / { sub(/.*upstream=/, ""); sub(/ u
     "$TMP/nginx/access.log" | sort | uniq -c | awk '{ printf " %s:%s", $2, $1 }')
 retried=$(grep -c 'upstream=[^ ]*, ' "$TMP/nginx/access.log")
 echo "# nginx access log, 200s by upstream (both phases):$ng; $retried request(s) went to a second replica"
+
+# ------------------- phase 3: nginx restarted while a replica is down
+# Replica $STOP has exited (phase 2). A new nginx must start with its server
+# line pointing at nothing and serve every request from the other two.
+RESTART_REQUESTS=60
+kill -TERM "$NGINX_PID"
+wait_for "$NGINX_PID" 20
+NGINX_PID=""
+echo "# phase 3: nginx restarted with replica $STOP down, $RESTART_REQUESTS requests, $CONC at a time"
+for i in "${!PIDS[@]}"; do
+    base[$i]=$(count_log "$TMP/r$i.log" 200)
+done
+"$NGINX_BIN" "${NGOPTS[@]}" >"$TMP/nginx/access3.log" 2>>"$TMP/nginx/error.log" &
+NGINX_PID=$!
+up=1
+for _ in $(seq 1 100); do
+    [ "$(curl -s -o /dev/null -w '%{http_code}' --max-time 2 "$URL/livez")" = 200 ] && { up=0; break; }
+    alive "$NGINX_PID" || break
+    sleep 0.1
+done
+check $up "nginx starts again with replica $STOP (${ADDRS[$STOP]}) down and proxies GET /livez"
+mkdir -p "$TMP/after"
+seq 1 "$RESTART_REQUESTS" | xargs -P "$CONC" -I{} bash -c 'send after {} "$MESH" "$QUERY"'
+a200=$(cat "$TMP"/after/*.status 2>/dev/null | awk '$1 == 200' | wc -l)
+aothers=$(cat "$TMP"/after/*.status 2>/dev/null | awk '$1 != 200 { print $1 }' | sort | uniq -c | tr -s ' \n' ' ')
+check "$([ "$a200" -eq "$RESTART_REQUESTS" ]; echo $?)" \
+    "after the restart all $RESTART_REQUESTS requests answered 200 ($a200${aothers:+; others:$aothers})"
+total=0
+counts=""
+for i in "${!PIDS[@]}"; do
+    c=$(($(count_log "$TMP/r$i.log" 200) - ${base[$i]}))
+    counts="$counts r$i=$c"
+    total=$((total + c))
+done
+check "$([ "$total" -eq "$RESTART_REQUESTS" ]; echo $?)" \
+    "the replicas left served them:$counts (sum $total)"
+refused=$(grep -c "connect() failed (111: Connection refused) while connecting to upstream.*upstream: \"http://${ADDRS[$STOP]}" \
+    "$TMP/nginx/error.log")
+echo "# nginx tried the stopped replica $refused time(s) (connection refused) and left it out"
 
 # ---------------------------------------------------------------- clean stop
 for i in "${!PIDS[@]}"; do
