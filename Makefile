@@ -4,6 +4,8 @@
 #   make test       every test; ends with an 'N passed, M failed' line
 #   make check      warnings as errors, layering and format checks, then the tests
 #   make sanitize   -fsanitize=address,undefined build into build/san, then the tests
+#   make fuzz       libFuzzer targets (tests/fuzz/, clang) into build/fuzz, each run for
+#                   FUZZ_SECONDS (default 60) from seeds made of tests/data
 #   make bench      benchmarks (writes nothing into the tree)
 
 BUILD    ?= build
@@ -46,7 +48,7 @@ BENCH_BIN  = $(patsubst tests/bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
 
 DAEMON = $(if $(SERVER_SRC),$(BUILD)/anisoparamd)
 
-.PHONY: all run test check sanitize bench clean format layering tests-build
+.PHONY: all run test check sanitize fuzz fuzzers bench clean format layering tests-build
 # Keep the test and bench objects (intermediate files of the chained rules).
 .SECONDARY:
 all: $(BUILD)/anisoparam $(DAEMON)
@@ -97,6 +99,27 @@ check: layering format
 sanitize:
 	$(MAKE) BUILD=$(BUILD)/san OPT="-O1 -g -fno-omit-frame-pointer" \
 	    SAN="-fsanitize=address,undefined -fno-sanitize-recover=undefined" test
+
+# libFuzzer entry points (tests/fuzz/fuzz_*.c), ASan and UBSan, built with
+# clang (Debian's clang has libFuzzer) from objects of the same rules as the
+# rest; tests/fuzz/run.sh makes the seed corpora and runs each target for
+# FUZZ_SECONDS. A crash fails it and keeps the input in build/fuzz/artifacts.
+FUZZ_SECONDS ?= 60
+FUZZ_CC      ?= clang
+FUZZ_SRC      = $(wildcard tests/fuzz/fuzz_*.c)
+FUZZ_BIN      = $(patsubst tests/fuzz/%.c,$(BUILD)/fuzzers/%,$(FUZZ_SRC))
+
+fuzz:
+	$(MAKE) BUILD=$(BUILD)/fuzz CC=$(FUZZ_CC) OPT="-O1 -g -fno-omit-frame-pointer" \
+	    SAN="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined" fuzzers
+	BUILD=$(BUILD)/fuzz FUZZ_SECONDS=$(FUZZ_SECONDS) tests/fuzz/run.sh
+
+fuzzers: $(FUZZ_BIN)
+
+# fuzz_multipart drives server/multipart.c through libmicrohttpd.
+$(BUILD)/fuzzers/%: $(BUILD)/obj/tests/fuzz/%.o $(call obj,server/multipart.c) $(API_LIB) $(CORE_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALLCFLAGS) -fsanitize=fuzzer -o $@ $^ $(SERVER_LIBS) $(API_LIBS) $(CORE_LIBS)
 
 # CGAL 5.5's parameterization, the bench's reference point: only when Debian's
 # libcgal-dev and libeigen3-dev are there (scripts/install-deps.sh --bench).

@@ -40,7 +40,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (eq) {
         *eq = '\0';
         api_request_init(&r);
-        api_request_set_param(&r, text, eq + 1, &err);
+        api_request_set_param(&r, text, eq + 1, API_IN_QUERY, &err);
         api_request_free(&r);
     }
     free(text);
