@@ -43,5 +43,7 @@ case $bind in
 *) host=$bind ;;
 esac
 
-# busybox wget: the image has no curl (see docker/Dockerfile).
-busybox wget -q -T 3 -O /dev/null "http://$host:$port/livez" || exit 1
+# busybox wget: the image has no curl (see docker/Dockerfile). No -T: Debian
+# 12's busybox 1.35 wget crashes (SIGSEGV) with it after a successful fetch;
+# the HEALTHCHECK's --timeout bounds the wait instead.
+busybox wget -q -O /dev/null "http://$host:$port/livez" || exit 1

@@ -2,8 +2,9 @@
 # Installs the Debian packages anisoparam's build, tests and benchmarks need,
 # only those that are missing. Used by the README, .ci/run and docker/.
 #   scripts/install-deps.sh            build + tests (+ nginx for the scale-out test,
-#                                      Chromium for the viewer's browser test, and
-#                                      `npm ci` of tests/openapi: the OpenAPI checks)
+#                                      Chromium for the viewer's browser test, clang
+#                                      for make fuzz, and `npm ci` of tests/openapi:
+#                                      the OpenAPI checks)
 #   scripts/install-deps.sh --build    build only (the Dockerfile's build stage)
 #   scripts/install-deps.sh --bench    also the load generator and CGAL (the reference
 #                                      point) for `make bench`
@@ -16,8 +17,10 @@ set -eu
 BUILD_PKGS="build-essential pkg-config libsuitesparse-dev libopenblas-dev libmicrohttpd-dev libcjson-dev libcairo2-dev libjs-three zlib1g-dev"
 # chromium: the viewer's browser test (tests/scripts/browser.sh), which also
 # needs Node.js >= 20 and npm (playwright-core comes from npm, pinned);
-# libexpat1-dev reads the SVG pictures back in the tests.
-TEST_PKGS="libcurl4-openssl-dev curl nginx-light libexpat1-dev chromium"
+# libexpat1-dev reads the SVG pictures back in the tests. clang and
+# libclang-rt-dev (libFuzzer and the sanitizer runtimes, a Recommends of
+# clang that --no-install-recommends leaves out): `make fuzz`.
+TEST_PKGS="libcurl4-openssl-dev curl nginx-light libexpat1-dev chromium clang libclang-rt-dev"
 BENCH_PKGS="wrk libcgal-dev libeigen3-dev libgmp-dev libmpfr-dev"
 
 case "${1:-}" in
