@@ -231,7 +231,9 @@ static void test_job_timeout_504(void)
 static void test_sigterm_finishes_jobs_in_flight(void)
 {
     struct http_daemon d;
-    const char *args[] = {"--workers", "1", "--queue", "4", NULL};
+    /* A grace far above the two jobs' time even on a loaded machine under
+     * ASan (the default 30 s was not: the queued job got 503). */
+    const char *args[] = {"--workers", "1", "--queue", "4", "--grace", "600", NULL};
     CHECK(http_daemon_start(&d, args), "start");
     struct call a, b;
     start_running_and_queued(&d, &a, &b);
