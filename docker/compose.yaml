@@ -20,9 +20,10 @@
 # Memory: each replica runs ANISOPARAM_WORKERS=2 jobs at a time. Measured
 # peaks (anisoparamd, an OBJ body, a 256x256 grid; tests/bench/gen_mesh.c
 # disks): 100k vertices 0.11 GB, 1M vertices 0.95 GB (beta 0) to 1.02 GB
-# (beta 30 with a field); two 1M jobs at once 1.86 GB. The 3 GB limit holds two
-# 1M-vertex jobs plus about 1 GB of bodies being received and the daemon's own
-# few MB. anisoparamd --max-memory defaults to this limit (the cgroup's), so
+# (beta 30 with a field); two 1M jobs at once 1.86 GB, and 1.91 GB of the
+# container's cgroup under this very limit (podman, 2 CPUs, 3 GB: both 200, no
+# OOM). The 3 GB limit holds two 1M-vertex jobs plus about 1 GB of bodies
+# being received and the daemon's own few MB. anisoparamd --max-memory defaults to this limit (the cgroup's), so
 # the daemon queues or refuses (503/413) what would not fit instead of being
 # OOM-killed; raise the limit with the workers (about 1.1 GB per worker for
 # 1M-vertex patches, the largest you expect: ANISOPARAM_MAX_VERTICES).
