@@ -19,8 +19,9 @@ BUILD_PKGS="build-essential pkg-config libsuitesparse-dev libopenblas-dev libmic
 # needs Node.js >= 20 and npm (playwright-core comes from npm, pinned);
 # libexpat1-dev reads the SVG pictures back in the tests. clang and
 # libclang-rt-dev (libFuzzer and the sanitizer runtimes, a Recommends of
-# clang that --no-install-recommends leaves out): `make fuzz`.
-TEST_PKGS="libcurl4-openssl-dev curl nginx-light libexpat1-dev chromium clang libclang-rt-dev"
+# clang that --no-install-recommends leaves out): `make fuzz`. busybox: its
+# wget is the image's health check, which tests/scripts/healthcheck.sh runs.
+TEST_PKGS="libcurl4-openssl-dev curl nginx-light libexpat1-dev chromium clang libclang-rt-dev busybox"
 BENCH_PKGS="wrk libcgal-dev libeigen3-dev libgmp-dev libmpfr-dev"
 
 case "${1:-}" in
