@@ -9,9 +9,13 @@
 #      and the replicas' 200s add up to the client's;
 #   3. SIGTERM to one replica in the middle of the run loses no request: it
 #      drains (answers what it had, exits 0) and nginx sends the rest elsewhere;
-#   4. when every replica left is full, the client gets 503 + Retry-After
-#      (passed through from a daemon, or nginx's own), never another error,
-#      and the service is live again afterwards;
+#   4. when every replica is full, a request tried on each gets the last
+#      daemon's own 503 queue_full + Retry-After passed through (phase 0: a
+#      slow job on each and their queues filled with small ones, so the state
+#      is known when the request is sent); under an overload the client gets
+#      503 + Retry-After (a daemon's, or nginx's own once it has marked every
+#      replica failed), never another error, and the service is live again
+#      afterwards;
 #   5. nginx restarted while a replica is down starts, and the other
 #      replicas serve every request.
 # Runs in a private network namespace (unshare -n) when it can, so that
@@ -220,6 +224,53 @@ count_log() { # count_log FILE STATUS: request log lines of POST /v1/parameteriz
     grep -cE " POST /v1/parameterize[^ ]* $2 |\"path\":\"/v1/parameterize[^\"]*\",\"status\":$2" "$1"
 }
 
+# ------------- phase 0: every replica full -> the daemon's own 503 reaches the client
+# One slow job running on each replica (beta=auto: ten solves), then exactly
+# enough small ones to fill their queues; while the slow ones run, a small
+# request is tried on all three, each answers 503 queue_full, and nginx
+# passes the last one on as it is (Retry-After, problem+json, the daemon's
+# code). Small bodies, so the daemon reads them whole before it answers.
+mkdir -p "$TMP/block" "$TMP/fill" "$TMP/probe"
+echo "# phase 0: a slow job on each replica, $((NREP * QUEUE)) small ones queued, then one more"
+BLOCK=()
+for k in $(seq 1 $NREP); do
+    send block "$k" "$BIG" "scheme=clamped&beta=auto&grid=128x128" &
+    BLOCK+=($!)
+done
+all_metric() { # all_metric NAME VALUE: whether every replica reports NAME >= VALUE now
+    local i v
+    for i in $(seq 1 $NREP); do
+        v=$(metric "${ADDRS[$i]}" "$1")
+        [ "${v:-0}" -ge "$2" ] || return 1
+    done
+}
+wait_busy() {
+    for _ in $(seq 1 200); do all_metric anisoparam_workers_busy 1 && return 0; sleep 0.1; done
+    return 1
+}
+full=1
+if wait_busy; then
+    seq 1 $((NREP * QUEUE)) | xargs -P $((NREP * QUEUE)) -I{} bash -c 'send fill {} "$MESH" ""' &
+    FILL=$!
+    for _ in $(seq 1 200); do
+        all_metric anisoparam_queue_depth "$QUEUE" && { full=0; break; }
+        sleep 0.1
+    done
+fi
+busy_now=""
+for i in $(seq 1 $NREP); do busy_now="$busy_now $(metric "${ADDRS[$i]}" anisoparam_queue_depth)"; done
+send probe 1 "$MESH" ""
+pcode=$(cut -d' ' -f1 "$TMP/probe/1.status" 2>/dev/null)
+[ "$full" -eq 0 ] && [ "$pcode" = 503 ] && grep -qi '^retry-after: *[0-9]' "$TMP/probe/1.hdr" \
+    && grep -qi '^content-type: *application/problem+json' "$TMP/probe/1.hdr" \
+    && grep -q '"queue_full"' "$TMP/probe/1.body"
+check $? "every replica full (queues:$busy_now): the daemon's own 503 queue_full + Retry-After reaches the client (got ${pcode:-none}: $(head -c 120 "$TMP/probe/1.body" 2>/dev/null))"
+[ -n "${FILL:-}" ] && wait_for "$FILL" 120
+for p in "${BLOCK[@]}"; do wait_for "$p" 120; done
+f200=$(cat "$TMP"/fill/*.status "$TMP"/block/*.status 2>/dev/null | awk '$1 == 200' | wc -l)
+check "$([ "$f200" -eq $((NREP * QUEUE + NREP)) ]; echo $?)" \
+    "the $((NREP * QUEUE + NREP)) jobs that filled them all answered 200 ($f200)"
+
 # ------------------- phase 1: more than all replicas can hold -> 503 + Retry-After
 # $OVERLOAD heavy requests at once against 3 x (1 worker + $QUEUE queued).
 mkdir -p "$TMP/over"
@@ -243,8 +294,7 @@ for i in $(seq 1 "$OVERLOAD"); do
 done
 check "$([ "$o503" -gt 0 ] && [ "$oother" -eq 0 ] && [ "$ra" -eq "$o503" ] && [ "$o200" -gt 0 ]; echo $?)" \
     "all full: $o200 x 200, $o503 x 503 + Retry-After + problem+json ($ra), $oother other, in $OVER_SECS s"
-check "$([ "$fromd" -gt 0 ]; echo $?)" \
-    "a daemon's own 503 reaches the client through nginx ($fromd of $o503; the rest are nginx's, once it had marked every replica failed)"
+echo "# $fromd of the $o503 503s were a daemon's own, the rest nginx's, once it had marked every replica failed"
 # nginx leaves a failed replica out for fail_timeout (5 s, counted in whole
 # seconds, so up to 6 s), then lets one request through to it and the rest
 # only once that one has succeeded. The overload marked every replica failed
