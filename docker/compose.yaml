@@ -23,10 +23,15 @@
 # (beta 30 with a field); two 1M jobs at once 1.86 GB, and 1.91 GB of the
 # container's cgroup under this very limit (podman, 2 CPUs, 3 GB: both 200, no
 # OOM). The 3 GB limit holds two 1M-vertex jobs plus about 1 GB of bodies
-# being received and the daemon's own few MB. anisoparamd --max-memory defaults to this limit (the cgroup's), so
-# the daemon queues or refuses (503/413) what would not fit instead of being
-# OOM-killed; raise the limit with the workers (about 1.1 GB per worker for
-# 1M-vertex patches, the largest you expect: ANISOPARAM_MAX_VERTICES).
+# being received and the daemon's own few MB. ANISOPARAM_MAX_MEMORY is set
+# 15% below the limit (the job estimate errs up to +43%, the daemon itself
+# and the allocator's slack come on top), so the daemon queues or refuses
+# (503/413) what would not fit instead of being OOM-killed; raise both with
+# the workers (about 1.1 GB per worker for 1M-vertex patches, the largest
+# you expect: ANISOPARAM_MAX_VERTICES).
+# Connections: every request reaches a replica from nginx's one address, so
+# the per-address cap is off (ANISOPARAM_MAX_CONNECTIONS_PER_IP=0); nginx
+# itself bounds what its clients open.
 # CPUs: at most 2, what a small host has (a larger `cpus` fails to start
 # there); 2 workers use them.
 
@@ -47,6 +52,8 @@ x-anisoparamd: &anisoparamd
     ANISOPARAM_JOB_TIMEOUT: "300"
     ANISOPARAM_GRACE: "60"
     ANISOPARAM_LOG_FORMAT: json
+    ANISOPARAM_MAX_MEMORY: 2600M
+    ANISOPARAM_MAX_CONNECTIONS_PER_IP: "0"
   # SIGTERM drains: running and queued jobs finish and are answered, for up
   # to ANISOPARAM_GRACE seconds; docker waits that long plus a margin before
   # SIGKILL. Meanwhile nginx sends new requests to the other replicas.

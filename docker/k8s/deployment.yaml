@@ -77,14 +77,20 @@ spec:
               value: "60"
             - name: ANISOPARAM_LOG_FORMAT
               value: json
+            # 15% below the memory limit: the job estimate errs up to +43%.
+            - name: ANISOPARAM_MAX_MEMORY
+              value: 2600M
+            # Behind an ingress or a proxy every client shares its address.
+            - name: ANISOPARAM_MAX_CONNECTIONS_PER_IP
+              value: "0"
           resources:
             # Two jobs at a time (ANISOPARAM_WORKERS=2, one per CPU of the
             # limit). Measured peaks of one job (anisoparamd, OBJ body, 256x256
             # grid): 100k vertices 0.11 GB, 1M vertices 0.95-1.02 GB; two 1M jobs
             # at once 1.86 GB. 3Gi holds two 1M-vertex jobs plus about 1 GB of
-            # bodies being received. anisoparamd --max-memory defaults to this
-            # limit (the cgroup's): what would not fit waits or is refused
-            # (503/413), it is not OOM-killed. Raise it with the workers (about
+            # bodies being received. ANISOPARAM_MAX_MEMORY (above) keeps the
+            # daemon's own budget under it: what would not fit waits or is
+            # refused (503/413), it is not OOM-killed. Raise it with the workers (about
             # 1.1 GB per worker for 1M-vertex patches, ANISOPARAM_MAX_VERTICES).
             # The request is one such job: what a pod needs to be useful.
             requests:

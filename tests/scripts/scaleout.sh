@@ -131,6 +131,7 @@ trap 'notok "interrupted"; finish' INT TERM
 ADDRS=()
 for i in $(seq 1 $NREP); do
     "$DAEMON" --bind 127.0.0.1 --port 0 --workers 1 --queue $QUEUE --grace 30 \
+        --max-connections-per-ip 0 \
         2>"$TMP/r$i.log" &
     PIDS[$i]=$!
 done
