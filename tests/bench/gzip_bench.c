@@ -38,7 +38,7 @@ static bool load_document(const char *path, struct api_buf *doc)
         struct ap_result r;
         if (test_result_synthetic(1000000, 256, 256, 3, &r) != 0)
             return false;
-        api_result_json(&r, false, doc);
+        api_result_json(&(struct api_document){.res = &r}, doc);
         test_result_synthetic_free(&r);
     }
     return !doc->failed;

@@ -113,7 +113,7 @@ static void time_document(int runs)
             struct api_buf b;
             api_buf_init(&b);
             double t0 = bench_cpu_ms();
-            api_result_json(&r, per_vertex, &b);
+            api_result_json(&(struct api_document){.res = &r, .per_vertex = per_vertex}, &b);
             t[k] = bench_cpu_ms() - t0;
             len = b.len;
             api_buf_free(&b);

@@ -16,7 +16,8 @@
  */
 #include "api/exec_pthreads.h"
 #include "api/mesh_io.h"
-#include "api/process_tuning.h"
+#include "platform/process_tuning.h"
+#include "tests/support/testlib.h"
 #include "core/ap.h"
 #include "core/plan.h"
 
@@ -134,15 +135,14 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: solver_bench MESH.obj DIRS.txt BETA [PATHS]\n");
         return 2;
     }
-    api_tune_process_memory(argv); /* as the CLI: huge pages, one arena */
+    platform_tune_memory(argv); /* as the CLI: huge pages, one arena */
     const char *paths = argc > 4 ? argv[4] : "kuas";
-    if (!api_read_file(argv[1], &text, &len, &aerr) ||
-        !api_mesh_read_any(text, len, &mesh, &aerr)) {
+    if (!(text = test_read_file(argv[1], &len)) || !api_mesh_read_any(text, len, &mesh, &aerr)) {
         fprintf(stderr, "mesh: %s\n", aerr.detail);
         return 1;
     }
     free(text);
-    if (!api_read_file(argv[2], &text, &len, &aerr) ||
+    if (!(text = test_read_file(argv[2], &len)) ||
         !api_directions_read(text, len, mesh.nf, &dirs, &aerr)) {
         fprintf(stderr, "directions: %s\n", aerr.detail);
         return 1;
