@@ -204,27 +204,55 @@ static void add_setup_time(struct sweep_ctx *c)
     c->s->res.ms.total += validate + terms;
 }
 
+static enum ap_status build_ref(struct sweep_ctx *c)
+{
+    double t0 = now_ms();
+    enum ap_status st = ap_approx_ref_build(&c->s->mesh, AP_APPROX_SAMPLES,
+                                            AP_APPROX_COARSE_SAMPLES, AP_APPROX_SEED, &c->ref,
+                                            &c->core);
+    c->s->approx_ms += now_ms() - t0;
+    return st;
+}
+
+/* One β: the plan (matrix, hierarchy) is freed before the reference is
+ * built, so the two never take memory at once (docs/PERF.md: fresh memory
+ * is the costliest thing a run does). */
+static enum ap_status run_single(struct sweep_ctx *c, bool measure)
+{
+    struct api_solution *s = c->s;
+    enum ap_status st = ap_plan_run(c->plan, c->r->opts.beta, &s->res, &c->core);
+    if (st != AP_OK || !measure)
+        return st;
+    add_setup_time(c);
+    ap_plan_free(c->plan);
+    c->plan = NULL;
+    if ((st = build_ref(c)) != AP_OK)
+        return st;
+    double t0 = now_ms();
+    st = ap_approx_measure(c->ref, &s->res.grid, s->res.uv, AP_APPROX_FULL, &s->approx, NULL,
+                           &c->core);
+    s->approx_ms += now_ms() - t0;
+    s->has_approx = st == AP_OK;
+    return st;
+}
+
 bool api_sweep_solve(struct api_request *r, struct api_solution *s, struct api_error *err)
 {
     struct sweep_ctx c = {r, s, NULL, NULL, INFINITY, NULL, NULL, NULL, NAN, NAN, {0}};
     double t0 = now_ms();
     if (!check_request(r, err))
         return false;
+    const struct api_value *b = api_request_value(r, API_P_BETA);
     bool measure = r->opts.grid_rows > 0 && api_request_value(r, API_P_APPROXIMATION)->flag;
+    bool single = !b->flag && !b->list;
     enum ap_status st = ap_plan_create(&s->mesh, &r->opts, &c.plan, &c.core);
-    if (st == AP_OK && measure) {
-        double t1 = now_ms();
-        st = ap_approx_ref_build(&s->mesh, AP_APPROX_SAMPLES, AP_APPROX_COARSE_SAMPLES,
-                                 AP_APPROX_SEED, &c.ref, &c.core);
-        s->approx_ms += now_ms() - t1;
-    }
-    if (st == AP_OK && !c.ref) /* no grid, or not measured: one β */
-        st = ap_plan_run(c.plan, r->opts.beta, &s->res, &c.core);
-    else if (st == AP_OK)
-        st = api_request_value(r, API_P_BETA)->flag ? run_auto(&c) : run_list(&c);
+    if (st == AP_OK && single)
+        st = run_single(&c, measure);
+    else if (st == AP_OK && (st = build_ref(&c)) == AP_OK)
+        st = b->flag ? run_auto(&c) : run_list(&c);
     bool adopted = st != AP_OK || !c.density || s->res.beta == 0 ||
                    api_field_adopt(&s->field, &s->mesh, c.h, "error", err);
-    if (st == AP_OK)
+    if (st == AP_OK && c.plan)
         add_setup_time(&c);
     s->sweep.ms = now_ms() - t0;
     ap_approx_ref_free(c.ref);
