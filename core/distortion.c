@@ -92,7 +92,7 @@ static double along(const double *p0, const double *p1, const double *p2, const 
     plane_coordinates(e1, e2, h, xy);
     double ju = xy[0] * (q1[0] - q0[0]) + xy[1] * (q2[0] - q0[0]);
     double jv = xy[0] * (q1[1] - q0[1]) + xy[1] * (q2[1] - q0[1]);
-    return hypot(ju, jv);
+    return sqrt(ju * ju + jv * jv); /* UV-scale numbers: hypot's care is not needed, its cost is */
 }
 
 /* ΣA_uv and ΣA_3d over the counted faces; false when either is zero. */

@@ -103,7 +103,7 @@ static void edge_geometry(const struct ap_mesh *m, const double *frame, int v, i
     double complex za = dot3(d, fa) + I * dot3(d, fa + 3);
     double complex zb = dot3(d, fb) + I * dot3(d, fb + 3);
     double complex r = za * conj(zb);
-    *rot = r / cabs(r);
+    *rot = r / sqrt(creal(r) * creal(r) + cimag(r) * cimag(r)); /* |d|^2: no overflow */
 }
 
 /* Counts (pass 0) or records (pass 1) the interior edges (v, w), v < w, from

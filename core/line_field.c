@@ -29,7 +29,9 @@
 double complex ap_line_power(const struct ap_face_graph *g, int f, const double h[3], double *len)
 {
     double complex c = ap_face_tangent(g, f, h);
-    double t = cabs(c), full = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+    /* sqrt, not cabs (hypot): full squares the same numbers already */
+    double t = sqrt(creal(c) * creal(c) + cimag(c) * cimag(c)),
+           full = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
     if (t == 0.0 || t <= AP_LINE_NULL_RELATIVE * full) {
         *len = 0.0;
         return 0.0;

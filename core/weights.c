@@ -103,10 +103,12 @@ static bool splits_corner(const double h[2], const double xik[2], const double x
     double hp[2] = {h[1], -h[0]}; /* h⊥ = (h², -h¹) */
     double s1 = hp[0] * xik[0] + hp[1] * xik[1];
     double s2 = hp[0] * xik1[0] + hp[1] * xik1[1];
-    double hn = hypot(h[0], h[1]);
+    /* sqrt, not hypot: polar-map coordinates cannot overflow when squared
+     * where the areas of the same ring do not, and hypot is a slow call */
+    double hn = sqrt(h[0] * h[0] + h[1] * h[1]);
 
-    return s1 * s2 < 0.0 || fabs(s1) <= SPLIT_EDGE * hn * hypot(xik[0], xik[1]) ||
-           fabs(s2) <= SPLIT_EDGE * hn * hypot(xik1[0], xik1[1]);
+    return s1 * s2 < 0.0 || fabs(s1) <= SPLIT_EDGE * hn * sqrt(xik[0] * xik[0] + xik[1] * xik[1]) ||
+           fabs(s2) <= SPLIT_EDGE * hn * sqrt(xik1[0] * xik1[0] + xik1[1] * xik1[1]);
 }
 
 /* The stretch terms of the ring triangles [G §3.1]; A_cons keeps only those
