@@ -207,9 +207,9 @@ static void add_setup_time(struct sweep_ctx *c)
 static enum ap_status build_ref(struct sweep_ctx *c)
 {
     double t0 = now_ms();
-    enum ap_status st = ap_approx_ref_build(&c->s->mesh, AP_APPROX_SAMPLES,
-                                            AP_APPROX_COARSE_SAMPLES, AP_APPROX_SEED, &c->ref,
-                                            &c->core);
+    enum ap_status st =
+        ap_approx_ref_build(&c->s->mesh, AP_APPROX_SAMPLES, AP_APPROX_COARSE_SAMPLES,
+                            AP_APPROX_SEED, &c->ref, &c->core);
     c->s->approx_ms += now_ms() - t0;
     return st;
 }
