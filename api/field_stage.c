@@ -78,7 +78,8 @@ static bool smooth(struct api_request *r, const struct ap_mesh *m, struct api_fi
 
 /* The report of a field used as it is: its energy and singularities, every
  * face a constraint. */
-static bool describe(const struct ap_mesh *m, struct api_field_used *f, struct api_error *err)
+static bool describe(const struct ap_mesh *m, const struct ap_exec *ex, struct api_field_used *f,
+                     struct api_error *err)
 {
     struct ap_error core;
     f->rep.source = f->generator ? AP_FIELD_SOURCE_GENERATED : AP_FIELD_SOURCE_GIVEN;
@@ -89,7 +90,7 @@ static bool describe(const struct ap_mesh *m, struct api_field_used *f, struct a
         f->rep.constrained++;
         f->rep.constrained_null += v[0] == 0 && v[1] == 0 && v[2] == 0;
     }
-    if (ap_field_measure(m, f->h, &f->rep.energy_before, &f->rep.singular, &core) != AP_OK)
+    if (ap_field_measure_on(m, f->h, ex, &f->rep.energy_before, &f->rep.singular, &core) != AP_OK)
         return api_fail_core(err, &core);
     f->rep.energy_after = f->rep.energy_before;
     return true;
@@ -121,7 +122,7 @@ static bool build(struct api_request *r, struct api_field_used *f, struct api_er
     f->h = r->directions;
     if (r->value[API_P_FIELD].set && !generate(r, &m, f, err))
         return false;
-    if (want_smooth ? !smooth(r, &m, f, err) : !describe(&m, f, err))
+    if (want_smooth ? !smooth(r, &m, f, err) : !describe(&m, r->opts.exec, f, err))
         return false;
     return scale(&m, f, err);
 }
@@ -138,7 +139,7 @@ bool api_field_adopt(struct api_field_used *f, const struct ap_mesh *m, const do
     f->h = f->h_owned;
     f->generator = generator;
     f->present = true;
-    if (!describe(m, f, err)) {
+    if (!describe(m, NULL, f, err)) {
         api_field_used_free(f);
         return false;
     }

@@ -93,10 +93,12 @@ bool api_solve(struct api_request *r, const struct api_limits *lim, const struct
                struct api_solution *s, struct api_error *err)
 {
     memset(s, 0, sizeof *s);
-    if (!api_request_finish(r, lim, err) || !api_field_prepare(r, &s->field, err))
+    if (!api_request_finish(r, lim, err))
+        return false;
+    r->opts.exec = exec; /* the field's measures use it too */
+    if (!api_field_prepare(r, &s->field, err))
         return false;
     s->mesh = api_mesh_view(&r->mesh);
-    r->opts.exec = exec;
     double t0 = now_seconds();
     s->ran = true;
     bool ok = api_sweep_solve(r, s, err);

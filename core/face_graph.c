@@ -17,7 +17,10 @@
  */
 #include "core/face_graph.h"
 
+#include "core/exec.h"
+
 #include <math.h>
+#include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -44,9 +47,9 @@ static void cross3(const double *a, const double *b, double *out)
     out[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-static void build_frames(const struct ap_mesh *m, double *frame)
+static void build_frames(const struct ap_mesh *m, double *frame, int f0, int f1)
 {
-    for (int f = 0; f < m->nf; f++) {
+    for (int f = f0; f < f1; f++) {
         const double *p0 = m->xyz + 3 * m->tri[3 * f], *p1 = m->xyz + 3 * m->tri[3 * f + 1],
                      *p2 = m->xyz + 3 * m->tri[3 * f + 2];
         double a[3], b[3], n[3], *e1 = frame + 6 * f, *e2 = e1 + 3;
@@ -106,13 +109,14 @@ static void edge_geometry(const struct ap_mesh *m, const double *frame, int v, i
     *rot = r / sqrt(creal(r) * creal(r) + cimag(r) * cimag(r)); /* |d|^2: no overflow */
 }
 
-/* Counts (pass 0) or records (pass 1) the interior edges (v, w), v < w, from
- * the one-rings: edge (v, v_k) lies between ring faces k-1 and k. */
+/* Counts (pass 0) or records (pass 1, numbered from ne) the interior edges
+ * (v, w), v < w, of the vertices [v0, v1), from the one-rings: edge (v, v_k)
+ * lies between ring faces k-1 and k. */
 static int scan_edges(const struct ap_mesh *m, const struct ap_topology *t, struct ap_face_graph *g,
-                      int pass)
+                      int pass, int v0, int v1, int ne)
 {
-    int ne = 0;
-    for (int v = 0; v < t->nv; v++) {
+    int first = ne;
+    for (int v = v0; v < v1; v++) {
         int s = t->ring_start[v], n = t->ring_start[v + 1] - s;
         for (int k = 0; k < n; k++) {
             int w = t->ring_vert[s + k];
@@ -132,7 +136,7 @@ static int scan_edges(const struct ap_mesh *m, const struct ap_topology *t, stru
             ne++;
         }
     }
-    return ne;
+    return ne - first;
 }
 
 static void build_adjacency(struct ap_face_graph *g)
@@ -153,30 +157,78 @@ static void build_adjacency(struct ap_face_graph *g)
     g->adj_start[0] = 0;
 }
 
-enum ap_status ap_face_graph_build(const struct ap_mesh *m, const struct ap_topology *t,
-                                   struct ap_face_graph *g, struct ap_error *err)
+/* The build in chunks of a fixed size on the executor: edges are numbered
+ * in vertex order whatever runs the chunks, so the graph is the same bit
+ * for bit on any executor. */
+#define GRAPH_CHUNK 16384
+
+struct graph_job {
+    const struct ap_mesh *m;
+    const struct ap_topology *t;
+    struct ap_face_graph *g;
+    int *first; /* chunks + 1: the first edge of each vertex chunk */
+};
+
+static void count_task(void *arg, int c)
+{
+    struct graph_job *j = arg;
+    int v1 = (c + 1) * GRAPH_CHUNK < j->t->nv ? (c + 1) * GRAPH_CHUNK : j->t->nv;
+    j->first[c + 1] = scan_edges(j->m, j->t, j->g, 0, c * GRAPH_CHUNK, v1, 0);
+}
+
+static void frame_task(void *arg, int c)
+{
+    struct graph_job *j = arg;
+    int f1 = (c + 1) * GRAPH_CHUNK < j->m->nf ? (c + 1) * GRAPH_CHUNK : j->m->nf;
+    build_frames(j->m, j->g->frame, c * GRAPH_CHUNK, f1);
+}
+
+static void fill_task(void *arg, int c)
+{
+    struct graph_job *j = arg;
+    int v1 = (c + 1) * GRAPH_CHUNK < j->t->nv ? (c + 1) * GRAPH_CHUNK : j->t->nv;
+    scan_edges(j->m, j->t, j->g, 1, c * GRAPH_CHUNK, v1, j->first[c]);
+}
+
+static bool graph_alloc(struct ap_face_graph *r)
+{
+    size_t nf = (size_t)r->nf, ne = (size_t)r->ne + 1;
+    r->frame = malloc(sizeof(double) * 6 * nf);
+    r->face_edge = malloc(sizeof(int) * 3 * nf);
+    r->edge_face = malloc(sizeof(int) * 2 * ne);
+    r->weight = malloc(sizeof(double) * ne);
+    r->rot = malloc(sizeof(double complex) * ne);
+    r->adj_start = malloc(sizeof(int) * (nf + 1));
+    r->adj_edge = malloc(sizeof(int) * 2 * ne);
+    return r->frame && r->face_edge && r->edge_face && r->weight && r->rot && r->adj_start &&
+           r->adj_edge;
+}
+
+enum ap_status ap_face_graph_build_on(const struct ap_mesh *m, const struct ap_topology *t,
+                                      const struct ap_exec *ex, struct ap_face_graph *g,
+                                      struct ap_error *err)
 {
     struct ap_face_graph r = {.nf = m->nf};
-    size_t nf = (size_t)m->nf;
-    r.ne = scan_edges(m, t, &r, 0);
-    size_t ne = (size_t)r.ne + 1;
-    r.frame = malloc(sizeof(double) * 6 * nf);
-    r.face_edge = malloc(sizeof(int) * 3 * nf);
-    r.edge_face = malloc(sizeof(int) * 2 * ne);
-    r.weight = malloc(sizeof(double) * ne);
-    r.rot = malloc(sizeof(double complex) * ne);
-    r.adj_start = malloc(sizeof(int) * (nf + 1));
-    r.adj_edge = malloc(sizeof(int) * 2 * ne);
-    if (!r.frame || !r.face_edge || !r.edge_face || !r.weight || !r.rot || !r.adj_start ||
-        !r.adj_edge) {
+    int vchunks = (t->nv + GRAPH_CHUNK - 1) / GRAPH_CHUNK;
+    struct graph_job job = {m, t, &r, calloc((size_t)vchunks + 1, sizeof(int))};
+    if (!job.first)
+        return ap_error_set(err, AP_ENOMEM, -1, "out of memory building the face graph of %d faces",
+                            m->nf);
+    ap_exec_for(ex, vchunks, count_task, &job);
+    for (int c = 0; c < vchunks; c++)
+        job.first[c + 1] += job.first[c];
+    r.ne = job.first[vchunks];
+    if (!graph_alloc(&r)) {
+        free(job.first);
         ap_face_graph_free(&r);
         return ap_error_set(err, AP_ENOMEM, -1, "out of memory building the face graph of %d faces",
                             m->nf);
     }
-    build_frames(m, r.frame);
-    for (size_t i = 0; i < 3 * nf; i++)
+    ap_exec_for(ex, (m->nf + GRAPH_CHUNK - 1) / GRAPH_CHUNK, frame_task, &job);
+    for (size_t i = 0; i < 3 * (size_t)m->nf; i++)
         r.face_edge[i] = -1;
-    scan_edges(m, t, &r, 1);
+    ap_exec_for(ex, vchunks, fill_task, &job);
+    free(job.first);
     build_adjacency(&r);
     double sum = 0.0;
     for (int e = 0; e < r.ne; e++)
@@ -184,6 +236,12 @@ enum ap_status ap_face_graph_build(const struct ap_mesh *m, const struct ap_topo
     r.mean_weight = r.ne > 0 ? sum / r.ne : 1.0;
     *g = r;
     return AP_OK;
+}
+
+enum ap_status ap_face_graph_build(const struct ap_mesh *m, const struct ap_topology *t,
+                                   struct ap_face_graph *g, struct ap_error *err)
+{
+    return ap_face_graph_build_on(m, t, NULL, g, err);
 }
 
 void ap_face_graph_free(struct ap_face_graph *g)

@@ -29,6 +29,12 @@ struct ap_face_graph {
  * arrays (ap_face_graph_free); on failure (only AP_ENOMEM) *g holds nothing. */
 enum ap_status ap_face_graph_build(const struct ap_mesh *m, const struct ap_topology *t,
                                    struct ap_face_graph *g, struct ap_error *err);
+/* The same, its per-face and per-edge work in chunks on ex (NULL: serial);
+ * the graph does not depend on ex. */
+struct ap_exec;
+enum ap_status ap_face_graph_build_on(const struct ap_mesh *m, const struct ap_topology *t,
+                                      const struct ap_exec *ex, struct ap_face_graph *g,
+                                      struct ap_error *err);
 void ap_face_graph_free(struct ap_face_graph *g); /* NULL-safe, idempotent */
 
 /* The tangent part of v on face f as a complex number in f's frame. */

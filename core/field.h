@@ -67,6 +67,12 @@ enum ap_status ap_field_energy(const struct ap_mesh *m, const double *h, double 
  * its arrays. On failure neither is written. */
 enum ap_status ap_field_measure(const struct ap_mesh *m, const double *h, double *energy,
                                 struct ap_field_singularities *sing, struct ap_error *err);
+/* The same, the face graph and the indices in chunks on ex (NULL: serial);
+ * the result does not depend on ex. */
+struct ap_exec;
+enum ap_status ap_field_measure_on(const struct ap_mesh *m, const double *h,
+                                   const struct ap_exec *ex, double *energy,
+                                   struct ap_field_singularities *sing, struct ap_error *err);
 
 /* ------------------------------------------------------------ smoothing */
 

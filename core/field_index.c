@@ -24,6 +24,7 @@
  */
 #include "core/field_index.h"
 
+#include "core/exec.h"
 #include "core/line_field.h"
 
 #include <limits.h>
@@ -68,12 +69,13 @@ struct sums {
     double boundary; /* Σ ±delta over edges to the boundary */
 };
 
-/* Index of every interior vertex into index_x2 (INT_MIN when skipped). */
+/* Index of every interior vertex of [v0, v1) into index_x2 (INT_MIN when
+ * skipped). */
 static void vertex_indices(const struct ap_mesh *m, const struct ap_topology *t,
                            const struct ap_face_graph *g, const double *delta,
-                           const unsigned char *has, int *index_x2, struct sums *s)
+                           const unsigned char *has, int *index_x2, struct sums *s, int v0, int v1)
 {
-    for (int v = 0; v < t->nv; v++) {
+    for (int v = v0; v < v1; v++) {
         index_x2[v] = INT_MIN;
         if (t->is_boundary[v])
             continue;
@@ -116,22 +118,79 @@ static int boundary_sum(const struct ap_mesh *m, const struct ap_topology *t, do
     return 2 + (int)lround((bturn - 2.0 * geodesic) / TWO_PI);
 }
 
+/* Chunks of a fixed size on the executor, their sums added in chunk order:
+ * the result does not depend on what runs them. */
+#define INDEX_CHUNK 16384
+
+struct index_job {
+    const struct ap_mesh *m;
+    const struct ap_topology *t;
+    const struct ap_face_graph *g;
+    const double complex *z;
+    const unsigned char *has;
+    double *delta;
+    int *index_x2;
+    struct sums *part; /* one per vertex chunk */
+};
+
+static void delta_task(void *arg, int c)
+{
+    struct index_job *j = arg;
+    const struct ap_face_graph *g = j->g;
+    int e1 = (c + 1) * INDEX_CHUNK < g->ne ? (c + 1) * INDEX_CHUNK : g->ne;
+    for (int e = c * INDEX_CHUNK; e < e1; e++) {
+        int a = g->edge_face[2 * e], b = g->edge_face[2 * e + 1];
+        j->delta[e] = carg(j->z[b] * ap_line_transport(g, e, a) * conj(j->z[a]));
+    }
+}
+
+static void vertex_task(void *arg, int c)
+{
+    struct index_job *j = arg;
+    int v1 = (c + 1) * INDEX_CHUNK < j->t->nv ? (c + 1) * INDEX_CHUNK : j->t->nv;
+    memset(&j->part[c], 0, sizeof j->part[c]);
+    vertex_indices(j->m, j->t, j->g, j->delta, j->has, j->index_x2, &j->part[c], c * INDEX_CHUNK,
+                   v1);
+}
+
+static void index_all(struct index_job *j, const struct ap_exec *ex, struct sums *s)
+{
+    int vchunks = (j->t->nv + INDEX_CHUNK - 1) / INDEX_CHUNK;
+    ap_exec_for(ex, (j->g->ne + INDEX_CHUNK - 1) / INDEX_CHUNK, delta_task, j);
+    ap_exec_for(ex, vchunks, vertex_task, j);
+    memset(s, 0, sizeof *s);
+    for (int c = 0; c < vchunks; c++) {
+        s->count += j->part[c].count;
+        s->sum_x2 += j->part[c].sum_x2;
+        s->skipped += j->part[c].skipped;
+        s->boundary += j->part[c].boundary;
+    }
+}
+
 enum ap_status ap_field_index_compute(const struct ap_mesh *m, const struct ap_topology *t,
                                       const struct ap_face_graph *g, const double complex *z,
                                       const unsigned char *has, struct ap_field_singularities *out,
                                       struct ap_error *err)
 {
+    return ap_field_index_compute_on(m, t, g, z, has, NULL, out, err);
+}
+
+enum ap_status ap_field_index_compute_on(const struct ap_mesh *m, const struct ap_topology *t,
+                                         const struct ap_face_graph *g, const double complex *z,
+                                         const unsigned char *has, const struct ap_exec *ex,
+                                         struct ap_field_singularities *out, struct ap_error *err)
+{
     double *delta = malloc(sizeof(double) * ((size_t)g->ne + 1));
     int *index_x2 = malloc(sizeof(int) * ((size_t)t->nv + 1));
+    struct sums *part = malloc(sizeof *part * ((size_t)t->nv / INDEX_CHUNK + 1));
     struct ap_field_singularities r = {0};
-    if (!delta || !index_x2)
+    if (!delta || !index_x2 || !part)
         goto fail_alloc;
-    for (int e = 0; e < g->ne; e++) {
-        int a = g->edge_face[2 * e], b = g->edge_face[2 * e + 1];
-        delta[e] = carg(z[b] * ap_line_transport(g, e, a) * conj(z[a]));
-    }
-    struct sums s = {0};
-    vertex_indices(m, t, g, delta, has, index_x2, &s);
+    struct index_job job = {m, t, g, z, has, delta, index_x2, part};
+    struct sums s;
+    index_all(&job, ex, &s);
+    free(part);
+    part = NULL;
     r.count = s.count;
     r.index_sum_x2 = s.sum_x2;
     r.skipped = s.skipped;
@@ -152,6 +211,7 @@ enum ap_status ap_field_index_compute(const struct ap_mesh *m, const struct ap_t
     return AP_OK;
 fail_alloc:
     ap_field_singularities_free(&r);
+    free(part);
     free(delta);
     free(index_x2);
     return ap_error_set(err, AP_ENOMEM, -1, "out of memory finding the field's singularities");

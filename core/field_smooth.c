@@ -244,9 +244,22 @@ cleanup_graph:
 enum ap_status ap_field_measure(const struct ap_mesh *m, const double *h, double *energy,
                                 struct ap_field_singularities *sing, struct ap_error *err)
 {
+    return ap_field_measure_on(m, h, NULL, energy, sing, err);
+}
+
+enum ap_status ap_field_measure_on(const struct ap_mesh *m, const double *h,
+                                   const struct ap_exec *ex, double *energy,
+                                   struct ap_field_singularities *sing, struct ap_error *err)
+{
     struct ap_topology t;
     struct ap_face_graph g;
-    enum ap_status st = build_graph(m, &t, &g, err);
+    enum ap_status st = ap_topology_build(m, &t, err);
+    if (st != AP_OK)
+        return st;
+    if ((st = ap_face_graph_build_on(m, &t, ex, &g, err)) != AP_OK) {
+        ap_topology_free(&t);
+        return st;
+    }
     if (st != AP_OK)
         return st;
     size_t nf = (size_t)m->nf + 1;
@@ -260,7 +273,7 @@ enum ap_status ap_field_measure(const struct ap_mesh *m, const double *h, double
     if (st == AP_OK && energy)
         *energy = ap_line_energy(&g, z, has);
     if (st == AP_OK && sing)
-        st = ap_field_index_compute(m, &t, &g, z, has, sing, err);
+        st = ap_field_index_compute_on(m, &t, &g, z, has, ex, sing, err);
     free(z);
     free(len);
     free(has);

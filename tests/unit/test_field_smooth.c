@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "api/exec_pthreads.h"
+#include "core/exec.h"
 #include "core/field.h"
 #include "tests/support/mesh_gen.h"
 #include "tests/support/mesh_load.h"
@@ -350,6 +352,50 @@ static void test_bad_input_has_its_own_status(void)
     test_mesh_free(&m);
 }
 
+/* An executor that runs the tasks last to first, in the calling thread. */
+static void reversed_for(void *ctx, int ntasks, void (*task)(void *arg, int i), void *arg)
+{
+    (void)ctx;
+    for (int i = ntasks - 1; i >= 0; i--)
+        task(arg, i);
+}
+
+/* Enough vertices for several chunks, and noise for many singularities. */
+static void test_measure_does_not_depend_on_the_executor(void)
+{
+    struct test_mesh tm;
+    CHECK(test_mesh_bumpy_patch(40000, 5, &tm) == 0, "out of memory");
+    double *h = test_field_radial(&tm, NULL, 1.0);
+    add_noise(h, tm.nf, 0.3, 11, NULL);
+    struct ap_mesh m = test_mesh_view(&tm);
+    struct ap_exec reversed = {NULL, 3, reversed_for};
+    struct api_exec_pthreads threads;
+    api_exec_pthreads_init(&threads, 2);
+    const struct ap_exec *execs[] = {&reversed, &threads.exec};
+    struct ap_field_singularities ref, s;
+    struct ap_error err;
+    double e_ref, e;
+    CHECK(ap_field_measure(&m, h, &e_ref, &ref, &err) == AP_OK, "%s", err.detail);
+    CHECK(ref.count > 100, "only %d singularities: the noise did not make any", ref.count);
+    for (int k = 0; k < 2; k++) {
+        CHECK(ap_field_measure_on(&m, h, execs[k], &e, &s, &err) == AP_OK, "%s", err.detail);
+        CHECK(memcmp(&e, &e_ref, sizeof e) == 0, "executor %d: energy %.17g vs %.17g", k, e, e_ref);
+        CHECK(s.count == ref.count && s.index_sum_x2 == ref.index_sum_x2 &&
+                  s.boundary_sum_x2 == ref.boundary_sum_x2 && s.skipped == ref.skipped,
+              "executor %d: counts differ", k);
+        CHECK(s.count == ref.count &&
+                  memcmp(s.vertex, ref.vertex, sizeof(int) * (size_t)s.count) == 0 &&
+                  memcmp(s.index_x2, ref.index_x2, sizeof(int) * (size_t)s.count) == 0,
+              "executor %d: singular vertices differ", k);
+        ap_field_singularities_free(&s);
+    }
+    CHECK(ref.index_sum_x2 == ref.boundary_sum_x2, "Poincare-Hopf: %d vs %d", ref.index_sum_x2,
+          ref.boundary_sum_x2);
+    ap_field_singularities_free(&ref);
+    free(h);
+    test_mesh_free(&tm);
+}
+
 int main(int argc, char **argv)
 {
     static const struct test_case cases[] = {
@@ -367,6 +413,8 @@ int main(int argc, char **argv)
         {"the length is harmonic: within the given lengths, null kept null",
          test_length_is_harmonic_between_the_given_lengths},
         {"bad input has its own status, outputs untouched", test_bad_input_has_its_own_status},
+        {"the field's measures do not depend on the executor, bit for bit",
+         test_measure_does_not_depend_on_the_executor},
     };
     return test_main(argc, argv, cases, sizeof cases / sizeof cases[0]);
 }
