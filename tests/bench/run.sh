@@ -28,7 +28,9 @@
 # >= 500k vertices), BENCH_HTTP_RUNS (7, the 100k requests and CLI runs,
 # interleaved), BENCH_BETA_FACTOR (10), BENCH_WRK_SECONDS (10),
 # BENCH_WRK_THREADS (2), BENCH_BEFORE_REF (main; "none" skips the column),
-# BENCH_CGAL_TIMEOUT (900), BENCH_SOLVER_SIZES ("100000 1000000"; "" skips).
+# BENCH_CGAL_TIMEOUT (900), BENCH_SOLVER_SIZES ("100000 1000000"; "" skips),
+# BENCH_EXTRAS (1; 0 skips the field and approximation benches, field.sh and
+# auto.sh).
 
 BUILD=${BUILD:-build}
 root=$(cd "$(dirname "$0")/../.." && pwd)
@@ -145,7 +147,7 @@ fi
 
 # ---------------------------------------------------------------- core
 # run_cli NAME MESH DIRS BETA [CLI SUFFIX] -> runs a CLI once under peak_rss,
-# appends a line "wall rss validate weights solve remesh total cpu" to
+# appends a line "wall rss validate weights solve remesh total cpu field approx" to
 # $tmp/NAME.runs (NAME.SUFFIX.runs for another CLI).
 run_cli() {
     rm -f "$tmp/out.json"
@@ -159,7 +161,8 @@ run_cli() {
     rep=$(cat "$tmp/rep")
     t=$("$JGET" "$tmp/out.json" timing_ms.validate timing_ms.weights timing_ms.solve \
         timing_ms.remesh timing_ms.total | tr '\n' ' ')
-    echo "$(field wall_ms "$rep") $(field rss_kb "$rep") $t $(field cpu_ms "$rep")" >>"$runs_file"
+    t2=$("$JGET" "$tmp/out.json" timing_ms.field timing_ms.approximation | tr '\n' ' ')
+    echo "$(field wall_ms "$rep") $(field rss_kb "$rep") $t $(field cpu_ms "$rep") $t2" >>"$runs_file"
 }
 
 # run_cgal NAME MESH -> one CGAL run under peak_rss: "wall rss read param" in NAME.cgal.
@@ -183,9 +186,9 @@ echo "   medians in ms (wall_min: the fastest run): wall and CPU (user+sys) of t
 echo "   read+wr = wall - total,"
 echo "   stages from timing_ms; clamp% = clamped / interior; peak RSS in MB (1e6 bytes)"
 echo "   load average before: $(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null)"
-printf '%-16s %8s %9s %6s %4s %9s %9s %9s %8s %8s %8s %8s %8s %9s %7s %7s\n' \
-    mesh vertices beta clamp% runs wall wall_min cpu read+wr validate weights solve remesh total \
-    peakMB flipped
+printf '%-16s %8s %9s %6s %4s %9s %9s %9s %8s %7s %8s %8s %8s %8s %7s %9s %7s %7s\n' \
+    mesh vertices beta clamp% runs wall wall_min cpu read+wr field validate weights solve remesh \
+    approx total peakMB flipped
 solver=
 for name in $mesh_list; do
     mesh="$tmp/$name.obj"
@@ -228,11 +231,11 @@ for name in $mesh_list; do
     rss_mb=$(awk '{ print $2 * 1024 / 1e6 }' "$tmp/$name.runs" | median)
     io=$(awk '{ print $1 - $7 }' "$tmp/$name.runs" | median)
     echo "$name $nv $wall $rss_mb" >>"$tmp/core.summary"
-    printf '%-16s %8s %9.4g %6s %4s %9.1f %9.1f %9.1f %8.1f %8.1f %8.1f %8.1f %8.1f %9.1f %7.0f %7s\n' \
+    printf '%-16s %8s %9.4g %6s %4s %9.1f %9.1f %9.1f %8.1f %7.1f %8.1f %8.1f %8.1f %8.1f %7.1f %9.1f %7.0f %7s\n' \
         "$name" "$nv" "$beta" "$clamp_pct" "$runs" "$wall" \
         "$(awk '{ print $1 }' "$tmp/$name.runs" | sort -g | head -1)" "$(col 8 "$tmp/$name.runs")" "$io" \
-        "$(col 3 "$tmp/$name.runs")" "$(col 4 "$tmp/$name.runs")" \
-        "$(col 5 "$tmp/$name.runs")" "$(col 6 "$tmp/$name.runs")" \
+        "$(col 9 "$tmp/$name.runs")" "$(col 3 "$tmp/$name.runs")" "$(col 4 "$tmp/$name.runs")" \
+        "$(col 5 "$tmp/$name.runs")" "$(col 6 "$tmp/$name.runs")" "$(col 10 "$tmp/$name.runs")" \
         "$(col 7 "$tmp/$name.runs")" "$rss_mb" "$flipped"
 done
 
@@ -241,15 +244,15 @@ done
 if [ -n "$BEFORE" ]; then
     echo
     echo "== before ($BEFORE_REF): the same runs, interleaved with the ones above (medians, ms)"
-    printf '%-16s %9s %9s %8s %8s %8s %8s %8s %9s %7s\n' mesh wall cpu read+wr validate \
-        weights solve remesh total peakMB
+    printf '%-16s %9s %9s %8s %7s %8s %8s %8s %8s %7s %9s %7s\n' mesh wall cpu read+wr field \
+        validate weights solve remesh approx total peakMB
     for name in $mesh_list; do
         f="$tmp/$name.before.runs"
         [ -f "$f" ] || continue
-        printf '%-16s %9.1f %9.1f %8.1f %8.1f %8.1f %8.1f %8.1f %9.1f %7.0f\n' "$name" \
+        printf '%-16s %9.1f %9.1f %8.1f %7s %8.1f %8.1f %8.1f %8.1f %7s %9.1f %7.0f\n' "$name" \
             "$(col 1 "$f")" "$(col 8 "$f")" "$(awk '{ print $1 - $7 }' "$f" | median)" \
-            "$(col 3 "$f")" "$(col 4 "$f")" "$(col 5 "$f")" "$(col 6 "$f")" "$(col 7 "$f")" \
-            "$(awk '{ print $2 * 1024 / 1e6 }' "$f" | median)"
+            "$(col 9 "$f")" "$(col 3 "$f")" "$(col 4 "$f")" "$(col 5 "$f")" "$(col 6 "$f")" \
+            "$(col 10 "$f")" "$(col 7 "$f")" "$(awk '{ print $2 * 1024 / 1e6 }' "$f" | median)"
     done
 fi
 
@@ -423,9 +426,11 @@ $(field write "$line") + $(field timeout "$line")")
     [ "$drc" -eq 0 ] || echo "bench: anisoparamd exited $drc after SIGTERM" >&2
 fi
 
-. "$root/tests/bench/field.sh"
-# issue 10: approximation figures and the auto search
-sh "$root/tests/bench/auto.sh" || failed=1
+if [ "${BENCH_EXTRAS:-1}" != 0 ]; then
+    . "$root/tests/bench/field.sh"
+    # issue 10: approximation figures and the auto search
+    sh "$root/tests/bench/auto.sh" || failed=1
+fi
 
 # ---------------------------------------------------------------- summary
 w100k=$(core_get disk_100000 3)
@@ -452,7 +457,7 @@ done
 if [ -n "$http_note" ]; then
     row "HTTP (all)" "-" "-" "SKIP: $http_note"
 else
-    row "HTTP 1k mesh, requests/s (16 conns)" "$http_rps" ">= 500" "$(verdict_ge "$http_rps" 500)"
+    row "HTTP 1k mesh, requests/s (16 conns)" "$http_rps" ">= 1500" "$(verdict_ge "$http_rps" 1500)"
     row "HTTP 1k mesh, latency p50 / p99 (ms)" "$http_p50 / $http_p99" "-" "-"
     row "HTTP 1k mesh, non-2xx + socket errors" "$errs" "0" "$(verdict "$errs" 0)"
     row "HTTP/CLI 100k raw OBJ (ratio)" "$raw_ratio" "<= 1.3" "$(verdict "$raw_ratio" 1.3)"
