@@ -95,7 +95,7 @@ bool api_solve(struct api_request *r, const struct api_limits *lim, const struct
     memset(s, 0, sizeof *s);
     if (!api_request_finish(r, lim, err))
         return false;
-    r->opts.exec = exec; /* the field's measures use it too */
+    r->opts.exec = exec; /* the field stage runs on it too */
     if (!api_field_prepare(r, &s->field, err))
         return false;
     s->mesh = api_mesh_view(&r->mesh);
