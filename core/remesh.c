@@ -218,7 +218,7 @@ static double rect_dist(double x, double y, double ax, double bx, double ay, dou
 {
     double dx = x < ax ? ax - x : x > bx ? x - bx : 0.0;
     double dy = y < ay ? ay - y : y > by ? y - by : 0.0;
-    return hypot(dx, dy);
+    return sqrt(dx * dx + dy * dy); /* UV distances: hypot's overflow care costs, buys nothing */
 }
 
 /* Lower bound on the distance from (x, y) to any bucket outside the block of

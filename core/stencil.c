@@ -22,7 +22,8 @@ double ap_signed_area2(const double a[2], const double b[2], const double c[2])
 
 void ap_second_difference(const double p[4][2], double c[4])
 {
-    double e = hypot(p[1][0] - p[2][0], p[1][1] - p[2][1]);
+    double ex = p[1][0] - p[2][0], ey = p[1][1] - p[2][1];
+    double e = sqrt(ex * ex + ey * ey); /* not hypot: the areas below square the same numbers */
     /* S314 and S241 as their cyclic rotations S143 and S124, based at v1 like
      * S123: in the weights v1 = ξ(v̄) = 0, whose differences are exact, and it
      * is the obtuse corner when S314 or S241 nearly vanishes (a ray close to
