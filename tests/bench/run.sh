@@ -179,6 +179,10 @@ $(field param_ms "$line")" >"$tmp/$1.cgal"
 }
 
 col() { awk -v c="$1" '{ print $c }' "$2" | median; }
+# daemon_cpu_ms -> user + system CPU of the daemon so far, in ms.
+daemon_cpu_ms() {
+    awk -v t="$(getconf CLK_TCK)" '{ print ($14 + $15) * 1000 / t }' "/proc/$daemon_pid/stat"
+}
 
 echo "== core: CLI --scheme clamped --grid $GRID --directions (radial, unit) --beta" \
     "$BETA_FACTOR x median beta_max"
@@ -370,6 +374,19 @@ $(field write "$line") + $(field timeout "$line")")
             printf '  requests/s %s   latency p50 %s ms   p99 %s ms   non-2xx %s   socket errors %s\n' \
                 "$http_rps" "$http_p50" "$http_p99" "$http_non2xx" "$http_sockerr"
         fi
+        # The same without the approximation section, and the daemon's CPU
+        # per request for both (the load-independent figure).
+        for q in grid=32x32 "grid=32x32&approximation=false"; do
+            c0=$(daemon_cpu_ms)
+            wrk -t"$WRK_THREADS" -c16 -d"${WRK_SECONDS}s" -s "$tmp/post.lua" \
+                "$url/v1/parameterize?$q" >"$tmp/wrk2.out" 2>&1
+            c1=$(daemon_cpu_ms)
+            line=$(grep '^BENCH ' "$tmp/wrk2.out")
+            [ -n "$line" ] || continue
+            printf '  %s: requests/s %s, daemon CPU %s ms a request\n' "$q" \
+                "$(calc "$(field requests "$line") / ($(field duration_us "$line") / 1e6)")" \
+                "$(calc "($c1 - $c0) / $(field requests "$line")")"
+        done
 
         # One 100k request end to end (curl, response to a file) vs the CLI.
         big=disk_100000
