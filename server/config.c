@@ -16,7 +16,10 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <unistd.h>
+
+#include "server/memory_budget.h"
 
 enum kind { K_TEXT, K_INT, K_LONG, K_SIZE, K_GRID, K_SECONDS, K_ENUM };
 
@@ -36,6 +39,19 @@ static long online_cpus(void)
     return n > 0 && n < 1024 ? n : 1;
 }
 
+/* As many connections as file descriptors allow: the hard RLIMIT_NOFILE
+ * (srv_http_start raises the soft limit to it), less a margin for the
+ * daemon's own descriptors (listen socket, pipes, libraries). */
+static long fd_limit_connections(void)
+{
+    struct rlimit rl;
+    long margin = 128, cap = 1L << 20;
+    if (getrlimit(RLIMIT_NOFILE, &rl) != 0)
+        return 1024 - margin;
+    long hard = rl.rlim_max == RLIM_INFINITY || rl.rlim_max > (rlim_t)cap ? cap : (long)rl.rlim_max;
+    return hard - margin > 16 ? hard - margin : 16;
+}
+
 static const char *const log_formats[] = {"text", "json", NULL};
 
 #define F(field) offsetof(struct srv_config, field)
@@ -48,6 +64,12 @@ static const struct setting settings[] = {
      "pending-job limit; a full queue answers 503"},
     {"max-body", F(max_body), K_SIZE, 1, (double)SIZE_MAX, NULL, NULL, "256M", "BYTES",
      "largest request body, K/M/G suffixes"},
+    {"max-memory", F(max_memory), K_SIZE, 1 << 20, (double)SIZE_MAX, NULL, srv_memory_default_limit,
+     "auto", "BYTES", "bodies plus estimated job peaks (auto: cgroup limit, else 75% of RAM)"},
+    {"memory-wait", F(memory_wait), K_SECONDS, 0, 3600, NULL, NULL, "10", "S",
+     "seconds a job that does not fit in --max-memory waits before 503"},
+    {"max-response", F(max_response), K_SIZE, 1, (double)SIZE_MAX, NULL, NULL, "1G", "BYTES",
+     "largest answer; a bigger grid is refused before solving"},
     {"max-vertices", F(max_vertices), K_LONG, 0, (double)LONG_MAX, NULL, NULL, "5000000", "N",
      "largest mesh, 0 = unlimited"},
     {"max-grid", F(max_grid), K_GRID, 0, INT_MAX, NULL, NULL, "4096x4096", "RxC",
@@ -59,6 +81,14 @@ static const struct setting settings[] = {
     {"http-threads", F(http_threads), K_INT, 1, 1024, NULL, NULL, "2", "N", "HTTP polling threads"},
     {"idle-timeout", F(idle_timeout), K_SECONDS, 1, 1e7, NULL, NULL, "60", "S",
      "seconds an idle or stalled connection lives"},
+    {"header-timeout", F(header_timeout), K_SECONDS, 0.1, 1e7, NULL, NULL, "10", "S",
+     "seconds for a whole request header, however it trickles (and a body's grace)"},
+    {"body-min-rate", F(body_min_rate), K_SIZE, 0, (double)SIZE_MAX, NULL, NULL, "1K", "BYTES",
+     "least bytes/s a body averages after its grace, 0 = off"},
+    {"max-connections", F(max_connections), K_INT, 1, INT_MAX, NULL, fd_limit_connections, "auto",
+     "N", "open connections (auto: the file-descriptor limit less 128)"},
+    {"max-connections-per-ip", F(max_connections_per_ip), K_INT, 0, INT_MAX, NULL, NULL, "32", "N",
+     "open connections from one address, 0 = no limit (use 0 behind a proxy)"},
     {"log-format", F(log_format), K_ENUM, 0, 0, log_formats, NULL, "text", "text|json",
      "request log format"},
 };
@@ -151,6 +181,8 @@ static bool set_field(struct srv_config *c, const struct setting *st, const char
     case K_LONG:
         return parse_long(value, st, (long *)field);
     case K_SIZE:
+        if (st->automatic && !strcmp(value, "auto"))
+            return (*(size_t *)field = (size_t)st->automatic(), true);
         return srv_parse_size(value, (size_t *)field) && *(size_t *)field >= st->lo;
     case K_GRID:
         return parse_grid(value, (int *)field);

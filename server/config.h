@@ -20,12 +20,20 @@ struct srv_config {
     int queue;           /* pending-job limit */
     int http_threads;    /* libmicrohttpd polling threads */
     size_t max_body;     /* bytes */
+    size_t max_memory;   /* bytes: bodies + estimated job peaks (server/memory_budget.h) */
+    size_t max_response; /* bytes of an answer document */
+    double memory_wait;  /* seconds a job waits for --max-memory before 503 */
     long max_vertices;   /* 0 = unlimited */
     int max_grid[2];     /* rows, columns */
     double job_timeout;  /* seconds from arrival to answer */
     double grace;        /* seconds to drain on SIGTERM */
     double idle_timeout; /* seconds an idle or stalled connection lives */
-    int log_format;      /* enum srv_log_format */
+    /* Connection guards (server/conn_guard.h). */
+    double header_timeout;      /* seconds for a whole request header */
+    size_t body_min_rate;       /* bytes/s a body must keep after its grace; 0 = off */
+    int max_connections;        /* open connections in all */
+    int max_connections_per_ip; /* open connections from one address; 0 = no limit */
+    int log_format;             /* enum srv_log_format */
 };
 
 enum srv_config_result { SRV_CONFIG_OK = 0, SRV_CONFIG_HELP, SRV_CONFIG_ERROR };
