@@ -48,13 +48,14 @@ void ap_field_report_free(struct ap_field_report *rep)
 }
 
 /* Validates m and builds its topology and face graph. */
-static enum ap_status build_graph(const struct ap_mesh *m, struct ap_topology *t,
-                                  struct ap_face_graph *g, struct ap_error *err)
+static enum ap_status build_graph(const struct ap_mesh *m, const struct ap_exec *ex,
+                                  struct ap_topology *t, struct ap_face_graph *g,
+                                  struct ap_error *err)
 {
     enum ap_status st = ap_topology_build(m, t, err);
     if (st != AP_OK)
         return st;
-    st = ap_face_graph_build(m, t, g, err);
+    st = ap_face_graph_build_on(m, t, ex, g, err);
     if (st != AP_OK)
         ap_topology_free(t);
     return st;
@@ -236,7 +237,7 @@ enum ap_status ap_field_smooth(const struct ap_mesh *m, const double *h_in,
     bool hard = isnan(soft_weight) || soft_weight < 0.0 || isinf(soft_weight);
     struct ap_topology t;
     struct ap_face_graph g;
-    enum ap_status st = build_graph(m, &t, &g, err);
+    enum ap_status st = build_graph(m, ex, &t, &g, err);
     if (st != AP_OK)
         return st;
     struct smooth_work w = {0};
@@ -259,7 +260,8 @@ enum ap_status ap_field_smooth(const struct ap_mesh *m, const double *h_in,
         goto cleanup_graph;
     for (int f = 0; f < m->nf; f++) /* the faces h_out gives a direction */
         w.fixed[f] = w.len[f] > 0.0;
-    if (rep && (st = ap_field_index_compute(m, &t, &g, w.x, w.fixed, &r.singular, err)) != AP_OK)
+    if (rep &&
+        (st = ap_field_index_compute_on(m, &t, &g, w.x, w.fixed, ex, &r.singular, err)) != AP_OK)
         goto cleanup_graph;
     write_output(&g, h_in, given, hard, &w, h_out);
     if (rep)
@@ -274,9 +276,18 @@ cleanup_graph:
 enum ap_status ap_field_measure(const struct ap_mesh *m, const double *h, double *energy,
                                 struct ap_field_singularities *sing, struct ap_error *err)
 {
+    return ap_field_measure_on(m, h, NULL, energy, sing, err);
+}
+
+enum ap_status ap_field_measure_on(const struct ap_mesh *m, const double *h,
+                                   const struct ap_exec *ex, double *energy,
+                                   struct ap_field_singularities *sing, struct ap_error *err)
+{
     struct ap_topology t;
     struct ap_face_graph g;
-    enum ap_status st = build_graph(m, &t, &g, err);
+    enum ap_status st = build_graph(m, ex, &t, &g, err);
+    if (st != AP_OK)
+        return st;
     if (st != AP_OK)
         return st;
     size_t nf = (size_t)m->nf + 1;
@@ -290,7 +301,7 @@ enum ap_status ap_field_measure(const struct ap_mesh *m, const double *h, double
     if (st == AP_OK && energy)
         *energy = ap_line_energy(&g, z, has);
     if (st == AP_OK && sing)
-        st = ap_field_index_compute(m, &t, &g, z, has, sing, err);
+        st = ap_field_index_compute_on(m, &t, &g, z, has, ex, sing, err);
     free(z);
     free(len);
     free(has);
