@@ -162,20 +162,13 @@ enum MHD_Result srv_post_begin(struct request *rq, struct MHD_Connection *conn)
 
 /* Stops keeping the body; the answer goes out at its end (libmicrohttpd
  * cannot answer mid-upload). */
+/* The body is answered err at its end; what it held is freed now. */
 static void body_fail(struct request *rq, const struct api_error *err)
 {
     rq->body_failed = true;
     rq->body_err = *err;
-    free(rq->body);
-    rq->body = NULL;
+    srv_post_free(rq);
     rq->len = rq->cap = 0;
-    api_buf_free(&rq->plain);
-    srv_multipart_free(&rq->mp);
-    api_gunzip_free(rq->gz);
-    rq->gz = NULL;
-    if (rq->charged)
-        srv_memory_give(rq->srv->memory, rq->charged);
-    rq->charged = 0;
 }
 
 /* Takes budget so that the body holds `bytes` in all; false with the body
