@@ -420,9 +420,10 @@ static enum ap_status run_coordinates(struct ap_solver *s, const struct ap_amg *
  * hierarchy: the pattern is the same and the coarse levels of a nearby β
  * still precondition well, so the setup is saved. The hierarchy is rebuilt
  * when that fails to converge, and dropped for the next run when it needed
- * more than 1.5 times the iterations it took when fresh (plus one): a setup
- * costs about as much as half a solve (docs/PERF.md). */
-#define REUSE_SLOWDOWN 1.5
+ * more than REUSE_EXTRA iterations beyond what it took when fresh: a setup
+ * costs about as much as eight iterations (at 100k vertices about 150 ms
+ * against 17; docs/auto.md), whatever the tolerance. */
+#define REUSE_EXTRA 8
 
 static enum ap_status solve_amg(struct ap_solver *s, bool warm, const struct ap_exec *ex,
                                 int *iterations, bool *converged, struct ap_error *err)
@@ -434,7 +435,7 @@ static enum ap_status solve_amg(struct ap_solver *s, bool warm, const struct ap_
         if (st == AP_OK && s->amg_fresh_iterations < 0)
             s->amg_fresh_iterations = *iterations; /* the baseline at a new tolerance */
         if (st != AP_OK || *converged) {
-            if (st == AP_OK && *iterations > REUSE_SLOWDOWN * s->amg_fresh_iterations + 1) {
+            if (st == AP_OK && *iterations > s->amg_fresh_iterations + REUSE_EXTRA) {
                 ap_amg_free(s->amg);
                 s->amg = NULL;
             }
