@@ -186,15 +186,21 @@ if ! "$NGINX_BIN" -t "${NGOPTS[@]}" >"$TMP/nginx/t.log" 2>&1; then
     notok "nginx -t rejects the adapted docker/nginx.conf: $(tr '\n' ' ' <"$TMP/nginx/t.log")"
     finish
 fi
-"$NGINX_BIN" "${NGOPTS[@]}" >"$TMP/nginx/access.log" 2>>"$TMP/nginx/error.log" &
-NGINX_PID=$!
+# start_nginx ACCESS_LOG: starts nginx (NGINX_PID) and waits until it proxies
+# GET /livez; 0 when it does, 1 when it died or 10 s passed.
+start_nginx() {
+    "$NGINX_BIN" "${NGOPTS[@]}" >"$1" 2>>"$TMP/nginx/error.log" &
+    NGINX_PID=$!
+    for _ in $(seq 1 100); do
+        [ "$(curl -s -o /dev/null -w '%{http_code}' --max-time 2 "$URL/livez")" = 200 ] && return 0
+        alive "$NGINX_PID" || return 1
+        sleep 0.1
+    done
+    return 1
+}
 URL=http://127.0.0.1:$NGPORT
-up=1
-for _ in $(seq 1 100); do
-    [ "$(curl -s -o /dev/null -w '%{http_code}' --max-time 2 "$URL/livez")" = 200 ] && { up=0; break; }
-    alive "$NGINX_PID" || break
-    sleep 0.1
-done
+start_nginx "$TMP/nginx/access.log"
+up=$?
 check $up "nginx ($NGINX_BIN) proxies GET /livez on port $NGPORT"
 [ $up -eq 0 ] || finish
 
@@ -422,15 +428,8 @@ echo "# phase 3: nginx restarted with replica $STOP down, $RESTART_REQUESTS requ
 for i in "${!PIDS[@]}"; do
     base[$i]=$(count_log "$TMP/r$i.log" 200)
 done
-"$NGINX_BIN" "${NGOPTS[@]}" >"$TMP/nginx/access3.log" 2>>"$TMP/nginx/error.log" &
-NGINX_PID=$!
-up=1
-for _ in $(seq 1 100); do
-    [ "$(curl -s -o /dev/null -w '%{http_code}' --max-time 2 "$URL/livez")" = 200 ] && { up=0; break; }
-    alive "$NGINX_PID" || break
-    sleep 0.1
-done
-check $up "nginx starts again with replica $STOP (${ADDRS[$STOP]}) down and proxies GET /livez"
+start_nginx "$TMP/nginx/access3.log"
+check $? "nginx starts again with replica $STOP (${ADDRS[$STOP]}) down and proxies GET /livez"
 mkdir -p "$TMP/after"
 seq 1 "$RESTART_REQUESTS" | xargs -P "$CONC" -I{} bash -c 'send after {} "$MESH" "$QUERY"'
 a200=$(cat "$TMP"/after/*.status 2>/dev/null | awk '$1 == 200' | wc -l)
