@@ -135,9 +135,10 @@ static void smooth_task(void *arg, int i)
     t->st[i] = ap_section_minimize(&t->p[i], t->out[i], &t->err[i]);
 }
 
-/* True when the given lengths are one constant: its harmonic interpolant is
- * that constant, no solve needed. */
-static bool constant_length(const struct ap_face_graph *g, const struct smooth_work *w)
+/* True when the given lengths are one constant (*value): its harmonic
+ * interpolant is that constant, no solve needed. */
+static bool constant_length(const struct ap_face_graph *g, const struct smooth_work *w,
+                            double *value)
 {
     double lo = INFINITY, hi = 0.0;
     for (int f = 0; f < g->nf; f++)
@@ -145,6 +146,7 @@ static bool constant_length(const struct ap_face_graph *g, const struct smooth_w
             lo = fmin(lo, w->len[f]);
             hi = fmax(hi, w->len[f]);
         }
+    *value = hi;
     return hi - lo <= 1e-14 * hi;
 }
 
@@ -172,16 +174,14 @@ static enum ap_status solve_both(const struct ap_face_graph *g, const unsigned c
                                     .mu = hard ? NULL : w->mu_len,
                                     .d = w->d}},
                              .out = {w->x, w->s}};
-    bool constant = constant_length(g, w);
+    double constant_value;
+    bool constant = constant_length(g, w, &constant_value);
     ap_exec_for(ex, constant ? 1 : 2, smooth_task, &t);
     for (int i = 0; i < (constant ? 1 : 2); i++)
         if (t.st[i] != AP_OK) {
             *err = t.err[i];
             return t.st[i];
         }
-    double constant_value = 0.0;
-    for (int f = 0; f < g->nf && constant; f++)
-        constant_value = fmax(constant_value, w->fixed[f] ? w->len[f] : 0.0);
     for (int f = 0; f < g->nf; f++) {
         double a = cabs(w->x[f]);
         if (a > 0.0)

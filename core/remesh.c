@@ -357,11 +357,11 @@ static enum ap_status index_samples(const struct ap_mesh *m, const double *uv, b
     for (int f = 0; stamp && f < m->nf; f++)
         stamp[f] = -1;
     for (int s = 0; stamp && s < g->rows * g->cols; s++) {
+        if (scanned && g->face[s] >= 0)
+            continue;
         double x = (double)(s % g->cols) / (g->cols - 1), y = (double)(s / g->cols) / (g->rows - 1);
         double *b = g->bary + 3 * (size_t)s;
         size_t k = (size_t)row_of(&ix, y) * ix.gx + col_of(&ix, x);
-        if (scanned && g->face[s] >= 0)
-            continue;
         g->face[s] = -1;
         for (int e = ix.start[k]; !scanned && e < ix.start[k + 1]; e++)
             if (contains(uv, m->tri + 3 * (size_t)ix.face[e], x, y, b)) {
