@@ -116,14 +116,6 @@ static bool mesh_into(const cJSON *obj, const char *field, struct api_mesh_build
     return true;
 }
 
-bool api_mesh_from_cjson(const struct cJSON *obj, const char *field, struct api_mesh *out,
-                         struct api_error *err)
-{
-    struct api_mesh_builder b;
-    api_builder_init(&b);
-    return mesh_into(obj, field, &b, out, err);
-}
-
 bool api_mesh_from_cut(const struct cJSON *obj, const char *field, struct api_json_cut *c,
                        int place, struct api_mesh *out, struct api_error *err)
 {

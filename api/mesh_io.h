@@ -73,11 +73,7 @@ bool api_mesh_read_json(const char *text, size_t len, struct api_mesh *out, stru
  * its arrays, less than its text. */
 bool api_mesh_read_json_max(const char *text, size_t len, long max_vertices, struct api_mesh *out,
                             struct api_error *err);
-/* The same from a parsed cJSON object; field names it in errors ("mesh"
- * gives "mesh.faces[3][1] is not an integer"). */
 struct cJSON;
-bool api_mesh_from_cjson(const struct cJSON *obj, const char *field, struct api_mesh *out,
-                         struct api_error *err);
 /* Dispatches on api_mesh_sniff(). */
 bool api_mesh_read_any(const char *text, size_t len, struct api_mesh *out, struct api_error *err);
 
